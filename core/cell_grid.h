@@ -23,6 +23,26 @@ struct Grid {
     iz = std::clamp(static_cast<int>((p.z() - z0) / cz), 0, nz - 1);
   }
   int index(int ix, int iy, int iz) const { return (iz * ny + iy) * nx + ix; }
+
+  // calls fn(cell, shx, shy) for every cell of the stencil around cell (ix, iy, iz), with
+  // the periodic image shift (in box lengths) that maps the wrapped cell back next to it
+  template <class Fn>
+  [[gnu::always_inline]] void for_each_stencil_cell(int ix, int iy, int iz, Fn&& fn) const {
+    for (int dz = -kz; dz <= kz; ++dz) {
+      const int jz = iz + dz;
+      if (jz < 0 || jz >= nz) continue;
+      for (int dy = -ky; dy <= ky; ++dy) {
+        const int wy = iy + dy;
+        const int shy = static_cast<int>(std::floor(static_cast<double>(wy) / ny));
+        const int jy = wy - shy * ny;
+        for (int dx = -kx; dx <= kx; ++dx) {
+          const int wx = ix + dx;
+          const int shx = static_cast<int>(std::floor(static_cast<double>(wx) / nx));
+          fn(index(wx - shx * nx, jy, jz), shx, shy);
+        }
+      }
+    }
+  }
 };
 
 // cells at least `reach` wide; the stencil reaches ceil(reach / cell) cells each way, so a

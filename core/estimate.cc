@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/forces/constants.h"
 #include "core/run.h"
 
 namespace magfilt {
@@ -11,8 +12,8 @@ namespace magfilt {
 ModelEstimate estimate_model(const Model& m) {
   ModelEstimate e;
   // list entries per particle at number density n_p within centre distance `reach`
-  auto entries = [](double n_p, double reach) { return n_p * 4.0 / 3.0 * M_PI * reach * reach * reach; };
-  const double n_cake = m.d_mean > 0 ? 0.6 / (M_PI * std::pow(m.d_mean, 3) / 6) : 0;
+  auto entries = [](double n_p, double reach) { return n_p * 4.0 / 3.0 * phys::pi * reach * reach * reach; };
+  const double n_cake = m.d_mean > 0 ? 0.6 / phys::sphere_volume(m.d_mean) : 0;
   const double near_reach = m.d_max + m.near_gap + m.skin, far_reach = m.d_max + m.far_gap + m.skin;
   e.near_entries = std::max(0.0, std::min(entries(n_cake, near_reach), m.n - 1.0));
   e.far_entries = m.on.dipole ? std::min(entries(n_cake, far_reach), 9.0 * m.n) : 0;

@@ -122,31 +122,18 @@ void build_near_list(const Model& m, State& s) {
     g.cell_of(w.hot[p].x, ix, iy, iz);
     const Vec3 xp = w.hot[p].x;
     const double rp = w.hot[p].a + m.near_gap + m.skin;
-    for (int dz = -g.kz; dz <= g.kz; ++dz) {
-      const int jz = iz + dz;
-      if (jz < 0 || jz >= g.nz) continue;
-      for (int dy = -g.ky; dy <= g.ky; ++dy) {
-        const int wy = iy + dy;
-        const int shy = static_cast<int>(std::floor(static_cast<double>(wy) / g.ny));
-        const int jy = wy - shy * g.ny;
-        for (int dx = -g.kx; dx <= g.kx; ++dx) {
-          const int wx = ix + dx;
-          const int shx = static_cast<int>(std::floor(static_cast<double>(wx) / g.nx));
-          const int jx = wx - shx * g.nx;
-          const bool self_ok = shx > 0 || (shx == 0 && shy > 0);
-          const Vec3 shift(shx * m.lx, shy * m.ly, 0.0);
-          const int c = g.index(jx, jy, jz);
-          for (int q = std::max(s.cell_start[c], p); q < s.cell_start[c + 1]; ++q) {
-            if (q == p && !self_ok) continue;
-            const double rc = rp + w.hot[q].a;
-            if ((xp - w.hot[q].x - shift).squaredNorm() >= rc * rc) continue;
-            L.j.push_back(q);
-            L.sx.push_back(static_cast<int8_t>(shx));
-            L.sy.push_back(static_cast<int8_t>(shy));
-          }
-        }
+    g.for_each_stencil_cell(ix, iy, iz, [&](int c, int shx, int shy) {
+      const bool self_ok = shx > 0 || (shx == 0 && shy > 0);
+      const Vec3 shift(shx * m.lx, shy * m.ly, 0.0);
+      for (int q = std::max(s.cell_start[c], p); q < s.cell_start[c + 1]; ++q) {
+        if (q == p && !self_ok) continue;
+        const double rc = rp + w.hot[q].a;
+        if ((xp - w.hot[q].x - shift).squaredNorm() >= rc * rc) continue;
+        L.j.push_back(q);
+        L.sx.push_back(static_cast<int8_t>(shx));
+        L.sy.push_back(static_cast<int8_t>(shy));
       }
-    }
+    });
     L.offset[p + 1] = L.size();
   }
   const int entries = L.size();

@@ -47,12 +47,11 @@ void build_pair_list(const Model& m, State& s, PairList& list, double extra) {
   const int ncell = g.cells();
   s.cell_head.assign(ncell, -1);
   s.cell_next.resize(n);
-  auto cell_of = [&](const Vec3& p, int& ix, int& iy, int& iz) { g.cell_of(p, ix, iy, iz); };
   // insert in reverse so that each cell's chain runs in increasing particle index
   for (int i = n - 1; i >= 0; --i) {
     int ix, iy, iz;
-    cell_of(s.x[i], ix, iy, iz);
-    const int c = (iz * g.ny + iy) * g.nx + ix;
+    g.cell_of(s.x[i], ix, iy, iz);
+    const int c = g.index(ix, iy, iz);
     s.cell_next[i] = s.cell_head[c];
     s.cell_head[c] = i;
   }
@@ -62,33 +61,21 @@ void build_pair_list(const Model& m, State& s, PairList& list, double extra) {
   // images of the same j (and of i itself), each with its own shift
   for (int i = 0; i < n; ++i) {
     int ix, iy, iz;
-    cell_of(s.x[i], ix, iy, iz);
+    g.cell_of(s.x[i], ix, iy, iz);
     const Vec3 xi = s.x[i];
     const double ri = m.radius[i] + extra + m.skin;
     const int begin = list.size();
-    for (int dz = -g.kz; dz <= g.kz; ++dz) {
-      const int jz = iz + dz;
-      if (jz < 0 || jz >= g.nz) continue;
-      for (int dy = -g.ky; dy <= g.ky; ++dy) {
-        const int wy = iy + dy;
-        const int shy = static_cast<int>(std::floor(static_cast<double>(wy) / g.ny));
-        const int jy = wy - shy * g.ny;
-        for (int dx = -g.kx; dx <= g.kx; ++dx) {
-          const int wx = ix + dx;
-          const int shx = static_cast<int>(std::floor(static_cast<double>(wx) / g.nx));
-          const int jx = wx - shx * g.nx;
-          const Vec3 shift(shx * m.lx, shy * m.ly, 0.0);
-          for (int j = s.cell_head[(jz * g.ny + jy) * g.nx + jx]; j >= 0; j = s.cell_next[j]) {
-            if (j == i && shx == 0 && shy == 0) continue;
-            const double rc = ri + m.radius[j];
-            if ((xi - s.x[j] - shift).squaredNorm() >= rc * rc) continue;
-            list.j.push_back(j);
-            list.sx.push_back(static_cast<int8_t>(shx));
-            list.sy.push_back(static_cast<int8_t>(shy));
-          }
-        }
+    g.for_each_stencil_cell(ix, iy, iz, [&](int c, int shx, int shy) {
+      const Vec3 shift(shx * m.lx, shy * m.ly, 0.0);
+      for (int j = s.cell_head[c]; j >= 0; j = s.cell_next[j]) {
+        if (j == i && shx == 0 && shy == 0) continue;
+        const double rc = ri + m.radius[j];
+        if ((xi - s.x[j] - shift).squaredNorm() >= rc * rc) continue;
+        list.j.push_back(j);
+        list.sx.push_back(static_cast<int8_t>(shx));
+        list.sy.push_back(static_cast<int8_t>(shy));
       }
-    }
+    });
     // fixed order within i (insertion sort in place: lists per particle are short)
     const int end = list.size();
     for (int a = begin + 1; a < end; ++a) {

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "core/filtration/flow.h"
+#include "core/filtration/line_fit.h"
 #include "core/filtration/porosity.h"
 #include "core/filtration/ruth.h"
 #include "core/filtration/structure_parameter.h"
@@ -19,31 +20,6 @@ namespace {
 
 // fraction of the filtration time before the ruth fit starts (see the fit below)
 constexpr double kRuthSkipFraction = 0.1;
-
-// straight line y = slope x + intercept by least squares, with R^2 (constant-rate fit)
-struct Line { double slope = 0, intercept = 0, r2 = 0; int n = 0; bool ok = false; };
-Line fit_line(const std::vector<double>& x, const std::vector<double>& y, double x_min) {
-  Line l;
-  double mx = 0, my = 0;
-  for (size_t k = 0; k < x.size(); ++k)
-    if (x[k] > x_min) { mx += x[k]; my += y[k]; ++l.n; }
-  if (l.n < 3) return l;
-  mx /= l.n;
-  my /= l.n;
-  double sxx = 0, sxy = 0, syy = 0;
-  for (size_t k = 0; k < x.size(); ++k)
-    if (x[k] > x_min) {
-      sxx += (x[k] - mx) * (x[k] - mx);
-      sxy += (x[k] - mx) * (y[k] - my);
-      syy += (y[k] - my) * (y[k] - my);
-    }
-  if (!(sxx > 0)) return l;
-  l.slope = sxy / sxx;
-  l.intercept = my - l.slope * mx;
-  l.r2 = syy > 0 ? sxy * sxy / (sxx * syy) : 1.0;
-  l.ok = true;
-  return l;
-}
 
 }  // namespace
 
@@ -146,16 +122,18 @@ v1::Result ResultBuilder::finish(const State& s, const std::string& stop_reason,
     mx["ruth_skip_fraction"] = kRuthSkipFraction;
   } else if (m.flow.kind == FlowKind::kConstantRate) {
     // constant rate: dp = eta u R_m + eta u alpha c V / A, a straight line in V
-    const Line l = fit_line(v_, p_, 0.0);
+    const filtration::LineFit l = filtration::fit_line(
+        v_.size(), [&](size_t k) { return v_[k]; }, [&](size_t k) { return p_[k]; },
+        [&](size_t k) { return v_[k] > 0.0; });
     const double u = m.flow.u_const;
-    if (l.ok) {
+    if (l.ok()) {
       r.set_ruth_r2(l.r2);
       if (c > 0) r.set_alpha_fit_m_per_kg(l.slope * area / (m.eta * u * c));
       r.set_medium_resistance_fit_per_m(l.intercept / (m.eta * u));
       mx["rate_fit_dp_slope_pa_per_m3"] = l.slope;
       mx["rate_fit_dp_intercept_pa"] = l.intercept;
     }
-    mx["ruth_samples_used"] = l.n;
+    mx["ruth_samples_used"] = l.n_used;
   }
 
   // kozeny-carman alpha at the simulated cake porosity, with the tortuosity the flow used

@@ -21,13 +21,11 @@ double initial_filtrate_velocity(const Model& m) {
 }
 
 namespace {
-double mean_mass(const Model& m) { return m.rho_s * M_PI * std::pow(m.d_mean, 3) / 6; }
+double mean_mass(const Model& m) { return m.rho_s * phys::sphere_volume(m.d_mean); }
 double buoyant_weight(const Model& m) {
   return mean_mass(m) * std::abs(1 - m.rho_l / m.rho_s) * m.gravity.norm();
 }
-double max_mass(const Model& m) { return m.rho_s * M_PI * std::pow(m.d_max, 3) / 6; }
-// mu_0/(4 pi) [N/A^2]
-constexpr double kMu4pi = phys::mu_0 / (4 * phys::pi);
+double max_mass(const Model& m) { return m.rho_s * phys::sphere_volume(m.d_max); }
 
 // the largest pair (d_max) in contact: attractive force and energy of the dipoles
 // (head-to-tail, docs/physics.md §3.4: 6 mu_0 m^2/(4 pi d^4), U = -2 mu_0 m^2/(4 pi d^3)) and of van der
@@ -38,8 +36,8 @@ ContactPair contact_pair(const Model& m) {
   const double a = m.d_max / 2, d = m.d_max;
   if (m.on.dipole) {
     const double mom = max_mass(m) * m.mag.specific_m;
-    c.f_attr += 6 * kMu4pi * mom * mom / std::pow(d, 4);
-    c.u_attr += 2 * kMu4pi * mom * mom / std::pow(d, 3);
+    c.f_attr += forces::head_to_tail_force(mom, mom, d);
+    c.u_attr += forces::head_to_tail_energy(mom, mom, d);
   }
   if (m.on.van_der_waals) {
     c.f_attr += std::abs(forces::force(m.vdw, a, a, d + m.vdw.h_min));
@@ -61,19 +59,19 @@ double pair_driven_speed(const Model& m) {
   if (!(u > 0)) return 0;
   const double v_energy = std::sqrt(2 * u / (max_mass(m) / 2));
   if (!m.on.drag) return v_energy;
-  const double v_drag = 2 * (c.f_attr + c.f_rep) / (3 * M_PI * m.eta * m.d_max);
+  const double v_drag = 2 * (c.f_attr + c.f_rep) / (3 * phys::pi * m.eta * m.d_max);
   return std::min(v_energy, v_drag);
 }
 
 }  // namespace
 
 double reference_force(const Model& m) {
-  const double drag = m.on.drag ? 3 * M_PI * m.eta * m.d_mean * initial_filtrate_velocity(m) : 0;
+  const double drag = m.on.drag ? 3 * phys::pi * m.eta * m.d_mean * initial_filtrate_velocity(m) : 0;
   double f = std::max(drag, buoyant_weight(m));
   // neither drag nor gravity: the strongest pair force at contact sets the scale
   if (f == 0 && m.mag.specific_m > 0 && m.mag.b > 0) {
     const double mom = mean_mass(m) * m.mag.specific_m;
-    f = 6 * phys::mu_0 * mom * mom / (4 * M_PI * std::pow(m.d_mean, 4));
+    f = forces::head_to_tail_force(mom, mom, m.d_mean);
   }
   // ... or the colloidal forces of a mean pair at the born minimum
   const double a = m.d_mean / 2, r_born = m.d_mean + m.vdw.h_min;
@@ -95,11 +93,12 @@ double impact_speed(const Model& m) {
 
 double estimate_max_contact_force(const Model& m) {
   // particles per column: solid volume over the footprint of one particle
-  const double column = std::max(1.0, m.n * (M_PI * m.d_mean * m.d_mean / 4) / (m.lx * m.ly));
+  const double column = std::max(1.0, m.n * (phys::pi * m.d_mean * m.d_mean / 4) / (m.lx * m.ly));
   // plus the pair attraction a contact carries in a chain: dipoles along a chain load
   // each bond with zeta(3) = 1.202 times the pair force (sum of n/n^4), vdw at h_min
   const ContactPair c = contact_pair(m);
-  const double f_dip = m.on.dipole ? 6 * kMu4pi * std::pow(max_mass(m) * m.mag.specific_m, 2) / std::pow(m.d_max, 4) : 0;
+  const double mom = max_mass(m) * m.mag.specific_m;
+  const double f_dip = m.on.dipole ? forces::head_to_tail_force(mom, mom, m.d_max) : 0;
   return reference_force(m) * column + c.f_attr + 0.202 * f_dip;
 }
 
@@ -180,7 +179,7 @@ void derive_far_interval(Model& m, int every) {
 
 TimeScales time_scales(const Model& m) {
   TimeScales ts;
-  const double m_min = m.rho_s * M_PI * std::pow(m.d_min, 3) / 6;
+  const double m_min = m.rho_s * phys::sphere_volume(m.d_min);
   const double m_eff = m_min / 2;  // two smallest particles: the stiffest pair per mass
   const double r_eff = m.d_min / 4;
   const double v = impact_speed(m);

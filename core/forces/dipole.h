@@ -70,6 +70,14 @@ inline double dipole_energy(const Eigen::Vector3d& mi, const Eigen::Vector3d& mj
 inline double head_to_tail_k(double mi, double mj) {
   return 6.0 * phys::mu_0 / (4.0 * phys::pi) * mi * mj;
 }
+// the head-to-tail force k/r^4 [N] and the depth of its energy well 2 mu_0 m_i m_j/(4 pi r^3)
+// [J] at centre distance r (docs/physics.md §3.4)
+inline double head_to_tail_force(double mi, double mj, double r) {
+  return head_to_tail_k(mi, mj) / std::pow(r, 4);
+}
+inline double head_to_tail_energy(double mi, double mj, double r) {
+  return 2.0 * phys::mu_0 / (4.0 * phys::pi) * mi * mj / std::pow(r, 3);
+}
 
 // the largest dipole force between two moments of magnitude m_ref at distance r is the
 // head-to-tail one, 6 mu_0 m^2/(4 pi r^4) (docs/physics.md §3.6). the cut-off [m, centre distance] is

@@ -23,11 +23,11 @@ struct MagneticDipole {
 
   // moment of the largest particle in the applied field [A m^2]
   static double max_moment(const Model& m) {
-    return m.rho_s * phys::pi * std::pow(m.d_max, 3) / 6 * m.mag.specific_m;
+    return m.rho_s * phys::sphere_volume(m.d_max) * m.mag.specific_m;
   }
   // head-to-tail, the largest dipole force at distance r: 6 mu_0 m^2/(4 pi r^4)
   static double max_force(double mom, double r) {
-    return 6 * phys::mu_0 / (4 * phys::pi) * mom * mom / std::pow(r, 4);
+    return forces::head_to_tail_force(mom, mom, r);
   }
   // the near list must hold every pair closer than the split, also the smallest pair
   static double cutoff_gap(const Model& m) {
@@ -41,8 +41,7 @@ struct MagneticDipole {
   // head-to-tail dF/dr = 4 F/r of particles of mass `mass` at centre distance r
   static double dfdr(const Model& m, double mass, double r) {
     const double mom = mass * m.mag.specific_m;
-    const double f = 6 * phys::mu_0 * mom * mom / (4 * M_PI * std::pow(r, 4));
-    return 4 * f / r;
+    return 4 * forces::head_to_tail_force(mom, mom, r) / r;
   }
 
   template <bool kRot>

@@ -12,10 +12,9 @@
 
 namespace magfilt::terms {
 
-struct DoubleLayer {
+struct DoubleLayer : ColloidTerm<DoubleLayer> {
   static constexpr const char* kName = "double_layer";
   static constexpr const char* kSource = "paper eq. 5 (sign of the kappa/r term corrected)";
-  static constexpr bool kColloid = true;  // joins the DLVO stiffness scan (time_scales.cc)
   static bool active(const Model& m) { return m.on.double_layer; }
 
   // scalar force along n_ij [N], positive pushes i away from j
@@ -27,25 +26,11 @@ struct DoubleLayer {
   static double cutoff_gap(const Model& m) {
     return forces::cutoff_gap(m.dl, m.d_max / 2, m.f_ref, m.force_tolerance);
   }
-  // centre distance of the largest pair at the cut-off gap [m]
-  static double cutoff(const Model& m) { return m.d_max + m.colloid_gap; }
-  static double cutoff_error(const Model& m) {
-    const double a = m.d_max / 2;
-    return std::abs(force(m, a, a, 2 * a + m.colloid_gap)) / m.f_ref;
-  }
   // F = C a^2 (1/r^2 + kappa/r) e^(-kappa h)
   //   -> dF/dr = -C a^2 e^(-kappa h) (2/r^3 + 2 kappa/r^2 + kappa^2/r)
   static double dfdr(const Model& m, double a, double r) {
     const double k = m.dl.kappa;
     return -m.dl.C * a * a * std::exp(-k * (r - 2 * a)) * (2 / (r * r * r) + 2 * k / (r * r) + k * k / r);
-  }
-
-  // within the derived cut-off gap only (not the list's skin), so the cut-off and its
-  // reported error do not depend on when the list was built
-  template <bool kRot>
-  [[gnu::always_inline]] static void add(const PairCtx& c, Pair& p, PairOut& out) {
-    if (p.r - (p.ai + p.aj) >= c.m.colloid_gap) return;
-    out.f += (force(c.m, p.ai, p.aj, p.r) / p.r) * p.d;
   }
 };
 

@@ -14,6 +14,8 @@
 // (Newton's third law): a term returns the force on i, the loop applies -F to j.
 #pragma once
 
+#include <cmath>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -51,6 +53,28 @@ struct PairCtx {
   Vec3* hist;       // tangential springs per entry (friction on only)
   double dt;
   bool commit;      // false: predictor evaluation, history not changed
+};
+
+// what the two colloidal (DLVO) terms share, given the scalar force Law::force(m, a_i, a_j,
+// r) [N, positive repulsive]: they act within the derived colloid gap m.colloid_gap
+// (docs/physics.md "Cut-offs"), and join the DLVO stiffness scan of time_scales.cc.
+template <class Law>
+struct ColloidTerm {
+  static constexpr bool kColloid = true;
+  // centre distance of the largest pair at the cut-off gap [m]
+  static double cutoff(const Model& m) { return m.d_max + m.colloid_gap; }
+  // the largest pair's force at the cut-off gap over the reference force
+  static double cutoff_error(const Model& m) {
+    const double a = m.d_max / 2;
+    return std::abs(Law::force(m, a, a, 2 * a + m.colloid_gap)) / m.f_ref;
+  }
+  // within the derived cut-off gap only (not the list's skin), so the cut-off and its
+  // reported error do not depend on when the list was built
+  template <bool kRot>
+  [[gnu::always_inline]] static void add(const PairCtx& c, Pair& p, PairOut& out) {
+    if (p.r - (p.ai + p.aj) >= c.m.colloid_gap) return;
+    out.f += (Law::force(c.m, p.ai, p.aj, p.r) / p.r) * p.d;
+  }
 };
 
 }  // namespace magfilt::terms

@@ -10,10 +10,9 @@
 
 namespace magfilt::terms {
 
-struct VanDerWaals {
+struct VanDerWaals : ColloidTerm<VanDerWaals> {
   static constexpr const char* kName = "van_der_waals";
   static constexpr const char* kSource = "paper eq. 6 (exact Hamaker sphere-sphere) + Born minimum separation";
-  static constexpr bool kColloid = true;  // joins the DLVO stiffness scan (time_scales.cc)
   static bool active(const Model& m) { return m.on.van_der_waals; }
 
   // scalar force along n_ij [N], negative pulls i towards j
@@ -23,22 +22,10 @@ struct VanDerWaals {
   static double cutoff_gap(const Model& m) {
     return forces::cutoff_gap(m.vdw, m.d_max / 2, m.f_ref, m.force_tolerance);
   }
-  // centre distance of the largest pair at the cut-off gap [m]
-  static double cutoff(const Model& m) { return m.d_max + m.colloid_gap; }
-  static double cutoff_error(const Model& m) {
-    const double a = m.d_max / 2;
-    return std::abs(force(m, a, a, 2 * a + m.colloid_gap)) / m.f_ref;
-  }
   // F = -(H/6) 64 a^6 r/(D1^2 D2^2)  ->  dF/dr = F (1/r - 4 r/D1 - 4 r/D2)
   static double dfdr(const Model& m, double a, double r) {
     const double d1 = r * r - 4 * a * a, d2 = r * r;
     return force(m, a, a, r) * (1 / r - 4 * r / d1 - 4 * r / d2);
-  }
-
-  template <bool kRot>
-  [[gnu::always_inline]] static void add(const PairCtx& c, Pair& p, PairOut& out) {
-    if (p.r - (p.ai + p.aj) >= c.m.colloid_gap) return;
-    out.f += (force(c.m, p.ai, p.aj, p.r) / p.r) * p.d;
   }
 };
 
