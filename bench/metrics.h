@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/run.h"
+#include "core/api.h"
 
 namespace magfilt::bench {
 

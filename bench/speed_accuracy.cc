@@ -37,7 +37,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bench/metrics.h"
-#include "core/run.h"
+#include "core/api.h"
 #include "io/scene_json.h"
 
 namespace {

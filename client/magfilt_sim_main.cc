@@ -7,7 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "core/run.h"
+#include "core/api.h"
 #include "io/csv.h"
 #include "io/proto_json.h"
 #include "io/scene_json.h"

@@ -7,7 +7,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "core/compile.h"
+#include "core/model/compile.h"
 
 namespace magfilt {
 namespace {

@@ -15,7 +15,7 @@
 #include <thread>
 #include <vector>
 
-#include "core/run.h"
+#include "core/api.h"
 #include "server/job_hub.h"
 #include "server/job_store.h"
 

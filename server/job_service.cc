@@ -11,9 +11,9 @@
 #include <google/protobuf/util/time_util.h>
 #include <spdlog/spdlog.h>
 
-#include "core/compile.h"
-#include "core/estimate.h"
-#include "core/run.h"
+#include "core/model/compile.h"
+#include "core/model/estimate.h"
+#include "core/api.h"
 #include "io/proto_json.h"
 #include "io/sha256.h"
 #include "version/version.h"

@@ -25,11 +25,11 @@ struct ServiceLimits {
   int64_t max_queued_per_user = 200;
   // per job: particles of the compiled scene.
   int64_t max_particles = 1000000;
-  // per job: estimated peak memory (core/estimate.h) [bytes].
+  // per job: estimated peak memory (core/model/estimate.h) [bytes].
   double max_job_memory_bytes = 8.0 * 1024 * 1024 * 1024;
   // per job: numerics.threads; 0 means the machine's cores.
   int max_threads = 0;
-  // per job: particles x steps (core/estimate.h).
+  // per job: particles x steps (core/model/estimate.h).
   double max_particle_steps = 1e13;
 };
 

@@ -9,7 +9,7 @@ files=(
   io/csv.cc io/csv.h io/proto_json.cc io/proto_json.h io/scene_json.cc io/scene_json.h
   io/set_override.cc io/set_override.h io/sha256.cc io/sha256.h
   server/record_columns.cc server/record_columns.h
-  client/cli_table.cc core/format.h core/scene_spec.cc core/scene_spec.h tools/scene_docs.cc
+  client/cli_table.cc core/format.h core/model/scene_spec.cc core/model/scene_spec.h tools/scene_docs.cc
   tests/core/compile_test.cc tests/core/validation_test.cc
 )
 command -v clang-format >/dev/null || { echo "format_check: clang-format not installed" >&2; exit 1; }

@@ -14,7 +14,7 @@
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/descriptor.pb.h>
 
-#include "core/scene_spec.h"
+#include "core/model/scene_spec.h"
 #include "magfilt/v1/scene.pb.h"
 
 namespace {

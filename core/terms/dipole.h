@@ -10,8 +10,8 @@
 
 #include <cmath>
 
-#include "core/forces/constants.h"
-#include "core/forces/dipole.h"
+#include "core/laws/constants.h"
+#include "core/laws/dipole.h"
 #include "core/terms/pair_term.h"
 
 namespace magfilt::terms {

@@ -2,12 +2,12 @@
 // kappa/r term corrected; docs/physics.md "Force laws"), evaluated at the Born minimum
 // separation at most: the soft-sphere overlap models elastic flattening, not
 // interpenetrating double layers (exp(kappa lambda) would reach ~1e6 at 0.01 d overlap).
-// parameters: Model::dl (forces/double_layer.h), Model::vdw.h_min.
+// parameters: Model::dl (laws/double_layer.h), Model::vdw.h_min.
 #pragma once
 
 #include <cmath>
 
-#include "core/forces/double_layer.h"
+#include "core/laws/double_layer.h"
 #include "core/terms/pair_term.h"
 
 namespace magfilt::terms {

@@ -1,9 +1,9 @@
 // gravity_buoyancy.h: weight less buoyancy (paper eq. 2): F = m (1 - rho_l/rho_s) g.
 #pragma once
 
-#include "core/forces/external.h"
-#include "core/model.h"
-#include "core/state.h"
+#include "core/laws/external.h"
+#include "core/model/model.h"
+#include "core/step/state.h"
 
 namespace magfilt::terms {
 

@@ -1,5 +1,5 @@
-// lists.h: the one list of force terms. the body loop (forces.cc), the pair loop
-// (pair_loop.cc), the registry (terms.cc), the cut-offs and time scales
+// lists.h: the one list of force terms. the body loop (step/force_stage.cc), the pair loop
+// (pair_loop.cc), the registry (model/term_registry.cc), the cut-offs and time scales
 // (time_scales.cc) and --explain iterate these lists; a term the scene does not use is
 // compiled out of the loops (dispatch() below). adding a term: its header and one entry.
 #pragma once

@@ -4,9 +4,9 @@
 // the whole term: this header and its entry in terms/lists.h BodyTerms.
 #pragma once
 
-#include "core/forces/external.h"
-#include "core/model.h"
-#include "core/state.h"
+#include "core/laws/external.h"
+#include "core/model/model.h"
+#include "core/step/state.h"
 
 namespace magfilt::terms {
 

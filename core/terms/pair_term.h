@@ -19,9 +19,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "core/forces/contact.h"
-#include "core/model.h"
-#include "core/state.h"
+#include "core/laws/contact.h"
+#include "core/model/model.h"
+#include "core/step/state.h"
 
 namespace magfilt::terms {
 

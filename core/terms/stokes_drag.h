@@ -1,10 +1,10 @@
 // stokes_drag.h: Stokes drag (paper eq. 3): F = 3 pi eta d (u_fluid - v), with the fluid
-// velocity u/eps inside the profiled cake and u above it (core/forces.h fluid_velocity).
+// velocity u/eps inside the profiled cake and u above it (core/step/force_stage.h fluid_velocity).
 // velocity Verlet takes it at the new velocity (integrate.cc).
 #pragma once
 
-#include "core/forces.h"
-#include "core/forces/external.h"
+#include "core/step/force_stage.h"
+#include "core/laws/external.h"
 
 namespace magfilt::terms {
 

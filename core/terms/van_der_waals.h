@@ -1,11 +1,11 @@
 // van_der_waals.h: van der Waals attraction, the exact Hamaker sphere-sphere force with
 // the Born repulsion as a minimum separation h_min (paper eq. 6 replaced; docs/physics.md
-// "Force laws"). parameters: Model::vdw (forces/van_der_waals.h).
+// "Force laws"). parameters: Model::vdw (laws/van_der_waals.h).
 #pragma once
 
 #include <cmath>
 
-#include "core/forces/van_der_waals.h"
+#include "core/laws/van_der_waals.h"
 #include "core/terms/pair_term.h"
 
 namespace magfilt::terms {

@@ -8,7 +8,7 @@
 
 #include <google/protobuf/util/json_util.h>
 
-#include "core/compile.h"
+#include "core/model/compile.h"
 
 namespace magfilt {
 namespace {

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <string>
 
-#include "core/compile.h"
-#include "core/step.h"
+#include "core/model/compile.h"
+#include "core/step/step.h"
 #include "tests/core/validation_record.h"
 
 namespace magfilt {

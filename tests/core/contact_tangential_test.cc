@@ -6,9 +6,9 @@
 
 #include <cmath>
 
-#include "core/compile.h"
-#include "core/forces/contact.h"
-#include "core/step.h"
+#include "core/model/compile.h"
+#include "core/laws/contact.h"
+#include "core/step/step.h"
 #include "tests/core/validation_record.h"
 
 namespace magfilt {

@@ -11,9 +11,9 @@
 
 #include <google/protobuf/util/json_util.h>
 
-#include "core/compile.h"
-#include "core/parallel.h"
-#include "core/step.h"
+#include "core/model/compile.h"
+#include "core/step/parallel.h"
+#include "core/step/step.h"
 
 namespace magfilt {
 namespace {

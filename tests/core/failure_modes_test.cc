@@ -8,8 +8,8 @@
 #include <sstream>
 #include <string>
 
-#include "core/compile.h"
-#include "core/run.h"
+#include "core/model/compile.h"
+#include "core/api.h"
 
 namespace magfilt {
 namespace {

@@ -12,8 +12,8 @@
 
 #include <google/protobuf/util/json_util.h>
 
-#include "core/compile.h"
-#include "core/run.h"
+#include "core/model/compile.h"
+#include "core/api.h"
 #include "tests/core/test_support.h"
 #include "tests/core/validation_record.h"
 

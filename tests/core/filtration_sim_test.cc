@@ -12,13 +12,13 @@
 
 #include <google/protobuf/util/json_util.h>
 
-#include "core/compile.h"
+#include "core/model/compile.h"
 #include "core/filtration/flow.h"
 #include "core/filtration/tortuosity.h"
-#include "core/forces.h"
-#include "core/neighbor.h"
-#include "core/run.h"
-#include "core/step.h"
+#include "core/step/force_stage.h"
+#include "core/step/neighbor.h"
+#include "core/api.h"
+#include "core/step/step.h"
 #include "tests/core/validation_record.h"
 #include "tests/core/test_support.h"
 

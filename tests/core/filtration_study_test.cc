@@ -12,7 +12,7 @@
 
 #include <google/protobuf/util/json_util.h>
 
-#include "core/run.h"
+#include "core/api.h"
 #include "tests/core/validation_record.h"
 
 namespace magfilt {

@@ -10,7 +10,7 @@
 #include <cmath>
 #include <string>
 
-#include "core/integrate.h"
+#include "core/step/integrate.h"
 #include "tests/core/validation_record.h"
 
 namespace magfilt {

@@ -9,7 +9,7 @@
 
 #include <google/protobuf/util/json_util.h>
 
-#include "core/run.h"
+#include "core/api.h"
 #include "tests/core/validation_record.h"
 #include "tests/core/test_support.h"
 

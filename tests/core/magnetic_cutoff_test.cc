@@ -11,11 +11,11 @@
 
 #include <google/protobuf/util/json_util.h>
 
-#include "core/compile.h"
-#include "core/forces/constants.h"
-#include "core/run.h"
-#include "core/terms.h"
-#include "core/time_scales.h"
+#include "core/model/compile.h"
+#include "core/laws/constants.h"
+#include "core/api.h"
+#include "core/model/term_registry.h"
+#include "core/model/time_scales.h"
 #include "tests/core/validation_record.h"
 #include "tests/core/test_support.h"
 

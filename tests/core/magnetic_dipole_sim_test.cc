@@ -10,10 +10,10 @@
 
 #include <google/protobuf/util/json_util.h>
 
-#include "core/compile.h"
-#include "core/forces/constants.h"
-#include "core/run.h"
-#include "core/step.h"
+#include "core/model/compile.h"
+#include "core/laws/constants.h"
+#include "core/api.h"
+#include "core/step/step.h"
 #include "tests/core/validation_record.h"
 #include "tests/core/test_support.h"
 

@@ -10,9 +10,9 @@
 
 #include <google/protobuf/util/json_util.h>
 
-#include "core/compile.h"
-#include "core/run.h"
-#include "core/time_scales.h"
+#include "core/model/compile.h"
+#include "core/api.h"
+#include "core/model/time_scales.h"
 #include "tests/core/test_support.h"
 
 namespace magfilt {

@@ -9,9 +9,9 @@
 
 #include <Eigen/Dense>
 
-#include "core/forces/constants.h"
-#include "core/forces/dipole.h"
-#include "core/forces/magnetization.h"
+#include "core/laws/constants.h"
+#include "core/laws/dipole.h"
+#include "core/laws/magnetization.h"
 #include "tests/core/validation_record.h"
 
 namespace magfilt::forces {

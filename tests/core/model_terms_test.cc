@@ -9,8 +9,8 @@
 
 #include <google/protobuf/util/json_util.h>
 
-#include "core/compile.h"
-#include "core/step.h"
+#include "core/model/compile.h"
+#include "core/step/step.h"
 
 namespace magfilt {
 namespace {

@@ -11,10 +11,10 @@
 
 #include <google/protobuf/util/json_util.h>
 
-#include "core/compile.h"
-#include "core/forces.h"
-#include "core/neighbor.h"
-#include "core/step.h"
+#include "core/model/compile.h"
+#include "core/step/force_stage.h"
+#include "core/step/neighbor.h"
+#include "core/step/step.h"
 #include "tests/core/test_support.h"
 
 namespace magfilt {

@@ -9,8 +9,8 @@
 #include <tuple>
 #include <vector>
 
-#include "core/neighbor.h"
-#include "core/placement.h"
+#include "core/step/neighbor.h"
+#include "core/model/placement.h"
 
 namespace magfilt {
 namespace {

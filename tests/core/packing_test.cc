@@ -14,7 +14,7 @@
 #include <google/protobuf/util/json_util.h>
 
 #include "core/filtration/porosity.h"
-#include "core/run.h"
+#include "core/api.h"
 #include "tests/core/validation_record.h"
 #include "tests/core/test_support.h"
 

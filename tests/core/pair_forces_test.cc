@@ -9,10 +9,10 @@
 #include <random>
 #include <string>
 
-#include "core/forces/constants.h"
-#include "core/forces/dipole.h"
-#include "core/forces/double_layer.h"
-#include "core/forces/van_der_waals.h"
+#include "core/laws/constants.h"
+#include "core/laws/dipole.h"
+#include "core/laws/double_layer.h"
+#include "core/laws/van_der_waals.h"
 #include "tests/core/validation_record.h"
 
 namespace magfilt::forces {

@@ -13,8 +13,8 @@
 
 #include <google/protobuf/util/json_util.h>
 
-#include "core/compile.h"
-#include "core/placement.h"
+#include "core/model/compile.h"
+#include "core/model/placement.h"
 #include "tests/core/test_support.h"
 #include "tests/core/validation_record.h"
 

@@ -7,8 +7,8 @@
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 
-#include "core/compile.h"
-#include "core/run.h"
+#include "core/model/compile.h"
+#include "core/api.h"
 
 namespace fs = std::filesystem;
 

@@ -10,9 +10,9 @@
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 
-#include "core/compile.h"
-#include "core/parallel.h"
-#include "core/step.h"
+#include "core/model/compile.h"
+#include "core/step/parallel.h"
+#include "core/step/step.h"
 
 namespace {
 std::atomic<bool> g_counting{false};

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <vector>
 
-#include "core/compile.h"
-#include "core/integrate.h"
-#include "core/step.h"
+#include "core/model/compile.h"
+#include "core/step/integrate.h"
+#include "core/step/step.h"
 #include "tests/core/validation_record.h"
 
 namespace magfilt {

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <string>
 
-#include "core/run.h"
+#include "core/api.h"
 
 namespace magfilt::testing {
 

@@ -11,9 +11,9 @@
 
 #include <google/protobuf/util/json_util.h>
 
-#include "core/compile.h"
-#include "core/run.h"
-#include "core/scene_spec.h"
+#include "core/api.h"
+#include "core/model/compile.h"
+#include "core/model/scene_spec.h"
 
 namespace magfilt {
 namespace {

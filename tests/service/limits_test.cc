@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "core/compile.h"
-#include "core/estimate.h"
+#include "core/model/compile.h"
+#include "core/model/estimate.h"
 #include "test_daemon.h"
 
 namespace magfilt {

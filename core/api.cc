@@ -1,0 +1,191 @@
+// api.cc: the run loop shared by the daemon's workers and magfilt-sim: validate,
+// compile, step to the stop condition, sample, watch for failure, fill the result.
+#include "core/api.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <thread>
+
+#include "core/model/compile.h"
+#include "core/format.h"
+#include "core/step/integrate.h"
+#include "core/step/parallel.h"
+#include "core/filtration/result.h"
+#include "core/step/step.h"
+#include "core/model/time_scales.h"
+
+namespace magfilt {
+
+namespace {
+
+v1::Sample take_sample(const Model& m, const State& s, int64_t seq) {
+  v1::Sample x;
+  x.set_seq(seq);
+  x.set_t_s(s.t);
+  x.set_step(s.step);
+  x.set_filtrate_volume_m3(s.flow.filtrate_volume);
+  x.set_specific_filtrate_m3_per_m2(s.flow.filtrate_volume / (m.lx * m.ly));
+  x.set_cake_height_m(s.flow.cake_height);
+  x.set_liquid_height_m(s.flow.liquid_height);
+  x.set_filtrate_velocity_m_per_s(s.flow.u);
+  x.set_cake_porosity(s.flow.cake_porosity);
+  x.set_max_overlap_rel(s.max_overlap_rel);
+  x.set_kinetic_energy_j(s.kinetic_energy);
+  x.set_pressure_pa(s.flow.pressure);
+  x.set_cake_particles(s.flow.cake_particles);
+  return x;
+}
+
+// the failure checks (a method that fails says so, loudly): NaN/Inf, overlap beyond
+// the allowed fraction, speeds far beyond any the scene can produce. detection reads the
+// state only; the message (and its allocation) is made once, when something is wrong.
+enum class Health { kOk, kNonFinite, kOverlap, kBlowUp };
+
+Health check_health(const Model& m, const State& s, double v_limit, int& culprit) {
+  if (!std::isfinite(s.kinetic_energy)) return Health::kNonFinite;
+  if (s.max_overlap_rel > m.contact.max_overlap_rel) return Health::kOverlap;
+  for (int i = 0; i < m.n; ++i)
+    if (s.v[i].squaredNorm() > v_limit * v_limit) { culprit = i; return Health::kBlowUp; }
+  return Health::kOk;
+}
+
+std::string health_message(Health h, const Model& m, const State& s, double v_limit, int culprit) {
+  const std::string where = " at step " + std::to_string(s.step) + " (t = " + sig(s.t, 3) + " s)";
+  // a dt above the predicted limit (numerics.allow_unstable) is the likely cause: say so
+  const bool over = m.dt > m.dt_stable;
+  const std::string hint = std::string(over ? "; likely cause: numerical instability, dt = " : "; dt = ") +
+                           sig(m.dt, 3) + " s is " + (over ? "above the predicted stable dt " : "within the predicted stable dt ") +
+                           sig(m.dt_stable, 3) + " s for " + integrator_name(m.integrator) +
+                           " (limited by " + m.dt_limited_by + ")";
+  switch (h) {
+    case Health::kNonFinite:
+      return "non-finite state (NaN/Inf)" + where + hint + "; lower numerics.dt_s or set it 0 to derive it";
+    case Health::kOverlap:
+      return "contact overlap " + sig(s.max_overlap_rel, 3) + " d exceeds contact.max_overlap_rel " +
+             sig(m.contact.max_overlap_rel, 3) + where + hint +
+             "; the contacts are too soft for the load (raise contact.f_max_n or youngs_modulus_pa) or dt is too large";
+    case Health::kBlowUp:
+      return "energy blow-up: particle " + std::to_string(culprit) + " moves at " + sig(s.v[culprit].norm(), 3) +
+             " m/s, over 100x the fastest speed the scene drives (" + sig(v_limit / 100, 3) + " m/s)" +
+             where + hint + "; lower numerics.dt_s";
+    case Health::kOk: break;
+  }
+  return {};
+}
+
+}  // namespace
+
+int job_threads(int requested, const RunOptions& opts) {
+  const int cores = opts.cores > 0 ? opts.cores : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int share = std::max(1, cores / std::max(1, opts.jobs));
+  return std::clamp(requested, 1, share);
+}
+
+namespace {
+RunOutcome run_impl(const v1::Scene& scene, RunSink& sink, const Model* compiled, const RunOptions& opts);
+}  // namespace
+
+RunOutcome run_scene(const v1::Scene& scene, RunSink& sink, const RunOptions& opts) {
+  return run_impl(scene, sink, nullptr, opts);
+}
+
+RunOutcome run_compiled(const v1::Scene& scene, const Model& m, RunSink& sink, const RunOptions& opts) {
+  return run_impl(scene, sink, &m, opts);
+}
+
+namespace {
+
+RunOutcome run_impl(const v1::Scene& scene, RunSink& sink, const Model* compiled, const RunOptions& opts) {
+  RunOutcome out;
+  const auto t_wall0 = std::chrono::steady_clock::now();
+  // field checks, then compile once (it reports the physics checks)
+  Checked c;
+  if (!compiled) {
+    c = check_and_compile(scene);
+    if (!c.model) {
+      out.error = "invalid scene: " + c.errors.front().to_string();
+      return out;
+    }
+    compiled = &*c.model;
+  }
+  const Model& m = *compiled;
+  State s = make_state(m);
+  // the threads of this run: the caller's share of the cores (job_threads)
+  std::optional<ThreadPool> pool_storage;
+  const int threads = job_threads(m.threads, opts);
+  if (threads > 1) pool_storage.emplace(threads);
+  ThreadPool* pool = pool_storage ? &*pool_storage : nullptr;
+  initialize(m, s, pool);
+
+  const double v_limit = 100 * impact_speed(m);
+  int64_t seq = 0;
+  double next_sample = 0;
+  ResultBuilder results(m);
+  auto sample = [&] {
+    const v1::Sample x = take_sample(m, s, ++seq);
+    results.add_sample(x);
+    sink.on_sample(x);
+    next_sample = s.t + m.sample_interval;
+  };
+  sample();
+
+  std::string stop;
+  for (;;) {
+    step(m, s, pool);
+    // the kinetic energy feeds the health check and the samples
+    // a dt predicted unstable (numerics.allow_unstable) is watched every step: it blows up
+    // within a few steps, before the analysis interval would see it
+    const bool watch = (s.step % m.every_analysis == 0) || (m.allow_unstable && m.dt > m.dt_stable);
+    if (watch || s.t >= next_sample) s.kinetic_energy = kinetic_energy(m, s);
+    if (watch || s.max_overlap_rel > m.contact.max_overlap_rel) {
+      int culprit = -1;
+      const Health h = check_health(m, s, v_limit, culprit);
+      if (h != Health::kOk) {
+        out.error = health_message(h, m, s, v_limit, culprit);
+        out.status = RunOutcome::Status::kFailed;
+        break;
+      }
+    }
+    if (s.t >= next_sample - 1e-3 * m.dt) sample();
+    if (s.t >= m.end_time - 1e-3 * m.dt) { stop = "end_time"; break; }
+    if (m.max_steps > 0 && s.step >= m.max_steps) { stop = "max_steps"; break; }
+    // the flow stage stops the surface at the cake top (the medium without cake)
+    // (a last cake analysis: every solid the surface has pressed onto the cake is cake)
+    if (m.stop_surface_meets_cake && s.flow.surface_met_cake) { analysis_stage(m, s); stop = "surface_meets_cake"; break; }
+    if (m.stop_min_rate_fraction > 0 && s.flow.u0 > 0 &&
+        s.flow.u < m.stop_min_rate_fraction * s.flow.u0) { stop = "min_rate"; break; }
+    // polled every step (an atomic load in the daemon's sink), so a cancel reaches even
+    // a large scene whose steps take long within one step
+    if (sink.cancel_requested()) {
+      out.status = RunOutcome::Status::kCancelled;
+      out.error = "cancelled at step " + std::to_string(s.step);
+      break;
+    }
+  }
+  if (!stop.empty()) {
+    s.kinetic_energy = kinetic_energy(m, s);
+    if (seq == 0 || s.t > next_sample - m.sample_interval + 1e-3 * m.dt) sample();
+    out.status = RunOutcome::Status::kSucceeded;
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_wall0).count();
+  out.result = results.finish(s, stop, wall);
+  out.particles.reserve(m.n);
+  for (int i = 0; i < m.n; ++i) {
+    v1::Particle& p = out.particles.emplace_back();
+    p.set_id(i);
+    p.set_diameter_m(2 * m.radius[i]);
+    p.set_x_m(s.x[i].x());
+    p.set_y_m(s.x[i].y());
+    p.set_z_m(s.x[i].z());
+    p.set_vx_m_per_s(s.v[i].x());
+    p.set_vy_m_per_s(s.v[i].y());
+    p.set_vz_m_per_s(s.v[i].z());
+  }
+  return out;
+}
+
+}  // namespace
+
+}  // namespace magfilt

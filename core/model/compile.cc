@@ -1,0 +1,284 @@
+// compile.cc: scene -> model. defaults (the fields' (spec) options, core/model/scene_spec.h),
+// derived time scales, the time step and its limiting scale, cut-offs from the force
+// tolerance, update intervals, the term list.
+#include "core/model/compile.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/laws/constants.h"
+#include "core/model/explicit_overlap.h"
+#include "core/laws/contact.h"
+#include "core/laws/dipole.h"
+#include "core/format.h"
+#include "core/step/integrate.h"
+#include "core/step/neighbor.h"
+#include "core/model/placement.h"
+#include "core/model/scene_spec.h"
+#include "core/model/term_registry.h"
+#include "core/model/time_scales.h"
+
+namespace magfilt {
+
+namespace {
+
+double or_default(double v, double d) { return v != 0 ? v : d; }
+
+[[noreturn]] void fail(const std::string& path, const std::string& msg) {
+  throw CompileError(FieldError{path, msg});
+}
+
+// particle sizes, initial positions and velocities (paper 4.2)
+void compile_particles(const v1::Scene& sc, Model& m) {
+  const auto& p = sc.particles();
+  m.rho_s = p.density_kg_m3();
+  const double d = p.diameter_m();
+  const double area = m.lx * m.ly;
+  Rng rng(p.seed());
+  std::vector<double> diam;
+  if (p.explicit__size() > 0) {
+    for (const auto& e : p.explicit_()) diam.push_back(e.diameter_m() > 0 ? e.diameter_m() : d);
+  } else {
+    const int n = p.count();
+    const double phi = p.solids_volume_fraction();
+    const SizeLaw law = p.distribution() == v1::NORMAL       ? SizeLaw::kNormal
+                        : p.distribution() == v1::LOG_NORMAL ? SizeLaw::kLogNormal
+                                                             : SizeLaw::kMono;
+    const double sigma = law == SizeLaw::kNormal ? p.diameter_sigma_m() : p.diameter_sigma_ln();
+    const double dlo = or_default(p.diameter_min_m(), d / 2), dhi = or_default(p.diameter_max_m(), 2 * d);
+    // from a fraction: draw until the solid volume is phi A H (placement.h), any size law
+    if (n == 0 && phi > 0 && m.liquid_height0 > 0)
+      diam = draw_diameters_to_volume(phi * area * m.liquid_height0, law, d, sigma, dlo, dhi, rng);
+    else
+      diam = draw_diameters(n, law, d, sigma, dlo, dhi, rng);
+  }
+  m.n = static_cast<int>(diam.size());
+  double vol = 0;
+  for (double di : diam) vol += phys::sphere_volume(di);
+  if (m.liquid_height0 == 0) {
+    const double phi = p.solids_volume_fraction();
+    if (!(phi > 0)) fail("domain.liquid_height_m", "must be > 0 (or set particles.solids_volume_fraction)");
+    m.liquid_height0 = vol / (phi * area);
+  }
+  m.radius.resize(m.n);
+  m.mass.resize(m.n);
+  m.inv_mass.resize(m.n);
+  m.inv_inertia.resize(m.n);
+  m.drag_coef.resize(m.n);
+  m.d_min = m.n ? 1e300 : d;
+  m.d_max = m.n ? 0 : d;
+  double dsum = 0;
+  for (int i = 0; i < m.n; ++i) {
+    const double di = diam[i];
+    m.radius[i] = di / 2;
+    m.mass[i] = m.rho_s * phys::pi * di * di * di / 6;
+    m.inv_mass[i] = 1 / m.mass[i];
+    m.inv_inertia[i] = 1 / (0.1 * m.mass[i] * di * di);  // sphere (docs/physics.md §4.4)
+    m.drag_coef[i] = 3 * phys::pi * m.eta * di;             // paper eq. 3
+    m.d_min = std::min(m.d_min, di);
+    m.d_max = std::max(m.d_max, di);
+    dsum += di;
+  }
+  m.d_mean = m.n ? dsum / m.n : d;
+
+  // initial positions: explicit, or random without overlap over the suspension
+  m.x0.assign(m.n, Vec3::Zero());
+  m.v0.assign(m.n, Vec3::Zero());
+  if (p.explicit__size() > 0) {
+    for (int i = 0; i < m.n; ++i) {
+      const auto& e = p.explicit_(i);
+      m.x0[i] = Vec3(e.x_m(), e.y_m(), e.z_m());
+      m.v0[i] = Vec3(e.vx_m_per_s(), e.vy_m_per_s(), e.vz_m_per_s());
+    }
+  } else {
+    std::string why;
+    if (!place_random(m.radius, m.lx, m.ly, m.liquid_height0, rng, m.x0, why))
+      fail("particles", why);
+  }
+}
+
+void compile_contact(const v1::Scene& sc, Model& m) {
+  const auto& c = sc.contact();
+  ContactModel& cm = m.contact;
+  cm.restitution = spec::or_default(c, "restitution");
+  cm.damping_beta = forces::damping_beta(cm.restitution);
+  cm.mu_static = c.friction_static();
+  cm.mu_dynamic = c.friction_dynamic();
+  cm.max_overlap_rel = spec::or_default(c, "max_overlap_rel");
+  m.on.tangential = cm.mu_static > 0 || cm.mu_dynamic > 0;
+  m.on.rotation = c.rotation();
+  const bool force_eq = c.stiffness_model() == v1::FORCE_EQUILIBRIUM ||
+                        (c.stiffness_model() == v1::STIFFNESS_MODEL_UNSPECIFIED && c.f_max_n() > 0);
+  cm.hertz_material = !force_eq;
+  if (cm.hertz_material) {
+    const double e = c.youngs_modulus_pa(), nu = c.poisson_ratio();
+    // identical materials (docs/physics.md §4.2): E* = E/(2(1 - nu^2)), G* = G/(2(2 - nu)), G = E/(2(1 + nu))
+    cm.e_star = e / (2 * (1 - nu * nu));
+    cm.g_star = e / (2 * (1 + nu)) / (2 * (2 - nu));
+  } else {
+    // paper eq. 10 and 12: stiffness from force equilibrium at F_max and lambda_0
+    cm.lambda0 = spec::or_default(c, "lambda0_rel") * m.d_mean;
+    cm.f_max = c.f_max_n() > 0 ? c.f_max_n() : estimate_max_contact_force(m);
+    cm.kn_const = cm.f_max / std::pow(cm.lambda0, 1.5);
+    cm.kt_const = cm.mu_static * cm.f_max / cm.lambda0;
+  }
+}
+
+void compile_colloidal(const v1::Scene& sc, Model& m) {
+  const auto& d = sc.dlvo();
+  m.dl = forces::DoubleLayerParams::make(d.ion_concentration_mol_m3(), int(spec::or_default(d, "valence")),
+                                         d.surface_potential_v(), m.temperature, m.eps_r);
+  m.on.double_layer = m.dl.C > 0;
+  m.vdw.hamaker = d.hamaker_j();
+  m.vdw.h_min = spec::or_default(d, "born_min_separation_m");
+  m.on.van_der_waals = m.vdw.hamaker > 0;
+}
+
+void compile_magnetic(const v1::Scene& sc, Model& m) {
+  const auto& g = sc.magnetic();
+  MagneticModel& mm = m.mag;
+  mm.b = g.b_t();
+  Vec3 dir(g.dir_x(), g.dir_y(), g.dir_z());
+  mm.dir = dir.norm() > 0 ? dir.normalized() : Vec3(0, 0, 1);
+  mm.grad_b = g.grad_b_t_per_m();
+  mm.law.kind = g.law() == v1::LANGEVIN             ? forces::MagnetizationLaw::Kind::kLangevin
+                : g.law() == v1::FROEHLICH_KENNELLY ? forces::MagnetizationLaw::Kind::kFroehlichKennelly
+                                                    : forces::MagnetizationLaw::Kind::kLinear;
+  mm.law.chi_m = g.mass_susceptibility_m3_per_kg();
+  mm.law.m_s = g.saturation_a_m2_per_kg();
+  mm.h0 = mm.b / phys::mu_0;
+  mm.specific_m = forces::specific_magnetization(mm.law, mm.h0);
+  mm.mutual_tol = spec::or_default(g, "mutual_tolerance");
+  mm.mutual_max_iter = int(spec::or_default(g, "mutual_max_iterations"));
+  const bool magnetised = mm.b > 0 && mm.specific_m > 0;
+  // a homogeneous field exerts no net force (eq. 4); no field, no dipoles (eq. 7)
+  m.on.dipole = magnetised && m.n > 1;
+  m.on.mutual_dipole = m.on.dipole && g.moment_model() == v1::MUTUAL;
+  m.on.magnetic_external = magnetised && mm.grad_b != 0;
+  m.moment.assign(m.n, 0.0);
+  for (int i = 0; i < m.n; ++i) m.moment[i] = m.mass[i] * mm.specific_m;
+}
+
+void compile_flow(const v1::Scene& sc, Model& m) {
+  const auto& p = sc.process();
+  FlowModel& f = m.flow;
+  f.kind = p.mode() == v1::CONSTANT_PRESSURE ? FlowKind::kConstantPressure
+           : p.mode() == v1::CONSTANT_RATE   ? FlowKind::kConstantRate
+           : p.mode() == v1::NO_FLOW         ? FlowKind::kNone
+           : p.pressure_pa() > 0             ? FlowKind::kConstantPressure
+                                             : FlowKind::kNone;
+  f.dp = p.pressure_pa();
+  f.r_m = p.medium_resistance_per_m();
+  f.u_const = p.filtrate_velocity_m_per_s();
+  f.k0 = spec::or_default(p, "kozeny_k0");
+  f.tortuosity = spec::or_default(p, "tortuosity");
+  f.measured_tortuosity = p.measured_tortuosity();
+  m.on.flow = f.kind != FlowKind::kNone;
+}
+
+}  // namespace
+
+Model compile(const v1::Scene& sc) {
+  Model m;
+  m.lx = sc.domain().lx_m();
+  m.ly = sc.domain().ly_m();
+  m.liquid_height0 = sc.domain().liquid_height_m();
+  m.on.gravity = !sc.domain().gravity_off();
+  m.gravity = Vec3(0, 0, m.on.gravity ? -spec::or_default(sc.domain(), "gravity_m_per_s2") : 0.0);
+  m.eta = spec::or_default(sc.fluid(), "viscosity_pa_s");
+  m.rho_l = spec::or_default(sc.fluid(), "density_kg_m3");
+  m.temperature = spec::or_default(sc.fluid(), "temperature_k");
+  m.eps_r = spec::or_default(sc.fluid(), "relative_permittivity");
+  m.on.drag = !sc.fluid().no_drag();
+  m.seed = sc.particles().seed();
+
+  compile_particles(sc, m);
+  compile_flow(sc, m);
+  compile_colloidal(sc, m);
+  compile_magnetic(sc, m);
+  // after the pair terms: an estimated F_max includes the dipole and vdw contact loads
+  compile_contact(sc, m);
+  // listed particles must start in a state the run accepts (explicit_overlap.h)
+  if (sc.particles().explicit__size() > 0)
+    if (const auto o = worst_explicit_overlap(m, m.contact.max_overlap_rel))
+      fail("particles.explicit[" + std::to_string(o->j) + "]",
+           "overlaps particles.explicit[" + std::to_string(o->i) + "] by " + sig(o->overlap_rel, 3) +
+               " of the smaller diameter; at most contact.max_overlap_rel (" + sig(m.contact.max_overlap_rel, 3) +
+               ") is allowed at the start");
+
+  // numerics: integrator, reference force, cut-offs, time step, intervals
+  const auto& nu = sc.numerics();
+  m.integrator = nu.integrator() == v1::ABM3     ? IntegratorKind::kAbm3
+                 : nu.integrator() == v1::BEEMAN ? IntegratorKind::kBeeman
+                 : nu.integrator() == v1::EULER  ? IntegratorKind::kEuler
+                                                 : IntegratorKind::kVelocityVerlet;
+  m.allow_unstable = nu.allow_unstable();
+  m.threads = std::max(1, int(spec::or_default(nu, "threads")));
+  m.force_tolerance = spec::or_default(nu, "force_tolerance");
+  m.skin = spec::or_default(nu, "skin_rel") * m.d_mean;
+  m.f_ref = reference_force(m);
+  derive_cutoffs(m);
+
+  const TimeScales ts = time_scales(m);
+  m.contact_omega = ts.contact_omega;
+  m.tau_p = ts.tau_p;
+  m.dt_stable = ts.dt_stable;
+  const double safety = spec::or_default(nu, "dt_safety");
+  if (nu.dt_s() > 0) {
+    m.dt = nu.dt_s();
+    m.dt_limited_by = "user (numerics.dt_s)";
+    if (m.dt > m.dt_stable && !m.allow_unstable)
+      fail("numerics.dt_s",
+           "must be <= " + sig(m.dt_stable, 3) + " s, the stability limit of " +
+               integrator_name(m.integrator) + " for this scene (limited by " + ts.limited_by +
+               ": " + ts.detail + ") (got " + sig(m.dt, 3) +
+               "); set 0 to derive dt, or numerics.allow_unstable to study the failure");
+  } else {
+    m.dt = safety * m.dt_stable;
+    m.dt_limited_by = ts.limited_by;
+  }
+
+  m.end_time = sc.stop().end_time_s();
+  m.stop_surface_meets_cake = sc.stop().when_surface_meets_cake();
+  m.stop_min_rate_fraction = sc.stop().min_rate_fraction();
+  m.max_steps = sc.stop().max_steps();
+  m.sample_interval = or_default(nu.sample_interval_s(), m.end_time / 200);
+  derive_intervals(m, nu.neighbor_check_every(), nu.moment_update_every(),
+                   nu.analysis_every(), nu.flow_update_every());
+  derive_far_interval(m, nu.dipole_far_every());
+  m.terms = active_terms(m);
+  return m;
+}
+
+State make_state(const Model& m) {
+  State s;
+  const int n = m.n;
+  s.x = m.x0;
+  s.v = m.v0;
+  s.f.assign(n, Vec3::Zero());
+  // wall tangential history: only with friction
+  if (m.on.tangential) {
+    s.wall_hist.assign(n, Vec3::Zero());
+    s.top_hist.assign(n, Vec3::Zero());
+  }
+  if (m.on.rotation) {
+    s.omega.assign(n, Vec3::Zero());
+    s.torque.assign(n, Vec3::Zero());
+    s.aw1.assign(n, Vec3::Zero());
+    s.aw2.assign(n, Vec3::Zero());
+    s.ws.assign(n, Vec3::Zero());
+  }
+  if (m.on.dipole) {
+    s.m.assign(n, Vec3::Zero());
+    for (int i = 0; i < n; ++i) s.m[i] = m.moment[i] * m.mag.dir;
+    // local fields of the mutual-dipole solve (sized once; the solver skips a mis-sized one)
+    if (m.on.mutual_dipole) s.h_scratch.assign(n, Vec3::Zero());
+  }
+  for (auto* v : {&s.a1, &s.a2, &s.v1, &s.v2, &s.xs, &s.vs}) v->assign(n, Vec3::Zero());
+  s.flow.liquid_height = m.liquid_height0;
+  s.flow.pressure = m.flow.dp;
+  reserve_lists(m, s);
+  return s;
+}
+
+}  // namespace magfilt

@@ -1,0 +1,36 @@
+// estimate.cc: memory and work of a compiled model.
+#include "core/model/estimate.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/laws/constants.h"
+#include "core/api.h"
+
+namespace magfilt {
+
+ModelEstimate estimate_model(const Model& m) {
+  ModelEstimate e;
+  // list entries per particle at number density n_p within centre distance `reach`
+  auto entries = [](double n_p, double reach) { return n_p * 4.0 / 3.0 * phys::pi * reach * reach * reach; };
+  const double n_cake = m.d_mean > 0 ? 0.6 / phys::sphere_volume(m.d_mean) : 0;
+  const double near_reach = m.d_max + m.near_gap + m.skin, far_reach = m.d_max + m.far_gap + m.skin;
+  e.near_entries = std::max(0.0, std::min(entries(n_cake, near_reach), m.n - 1.0));
+  e.far_entries = m.on.dipole ? std::min(entries(n_cake, far_reach), 9.0 * m.n) : 0;
+
+  e.steps = m.dt > 0 ? std::ceil(m.end_time / m.dt - 1e-3) : 0;
+  if (m.max_steps > 0) e.steps = std::min<double>(e.steps, double(m.max_steps));
+  e.particle_steps = e.steps * m.n;
+
+  // per particle: state vectors (x, v, f, history of the multistep integrators, ...) and
+  // the constant tables of the model, plus the final particle row
+  const double per_particle = sizeof(Vec3) * 12.0 + sizeof(double) * 7.0 +
+                              (m.on.rotation ? 5 * sizeof(Vec3) : 0) + sizeof(v1::Particle);
+  const double per_entry = sizeof(int) + 2;
+  e.memory_bytes = per_particle * m.n +
+                   m.n * e.near_entries * (per_entry + (m.on.tangential ? sizeof(Vec3) : 0)) +
+                   m.n * e.far_entries * per_entry;
+  return e;
+}
+
+}  // namespace magfilt

@@ -1,0 +1,27 @@
+// estimate.h: what a compiled model will cost before it runs: memory and work. The
+// daemon checks these against its per-job limits at submission; --explain prints them.
+#pragma once
+
+#include <cstdint>
+
+#include "core/model/model.h"
+
+namespace magfilt {
+
+struct ModelEstimate {
+  // steps to the end time (or max_steps, whichever is first).
+  double steps = 0;
+  // particles x steps: the work of the run.
+  double particle_steps = 0;
+  // peak resident memory of the run [bytes]: per-particle state and tables, neighbour
+  // lists at packed-cake sizes (solids fraction 0.6, the densest state a run reaches),
+  // and the final particles handed to the caller.
+  double memory_bytes = 0;
+  // neighbour list entries per particle in a packed cake (near: contact + DLVO; far:
+  // dipole).
+  double near_entries = 0, far_entries = 0;
+};
+
+ModelEstimate estimate_model(const Model& m);
+
+}  // namespace magfilt

@@ -1,0 +1,146 @@
+#include "core/model/placement.h"
+
+#include "core/laws/constants.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace magfilt {
+
+namespace {
+uint64_t splitmix64(uint64_t& x) {
+  uint64_t z = (x += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+inline uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+}  // namespace
+
+Rng::Rng(uint64_t seed) {
+  for (auto& v : s_) v = splitmix64(seed);
+}
+
+uint64_t Rng::next() {
+  const uint64_t result = rotl(s_[1] * 5, 7) * 9;
+  const uint64_t t = s_[1] << 17;
+  s_[2] ^= s_[0];
+  s_[3] ^= s_[1];
+  s_[1] ^= s_[2];
+  s_[0] ^= s_[3];
+  s_[2] ^= t;
+  s_[3] = rotl(s_[3], 45);
+  return result;
+}
+
+double Rng::uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+
+double Rng::normal() {
+  for (;;) {
+    const double u = 2 * uniform() - 1, v = 2 * uniform() - 1;
+    const double q = u * u + v * v;
+    if (q > 0 && q < 1) return u * std::sqrt(-2 * std::log(q) / q);
+  }
+}
+
+namespace {
+// one diameter from the truncated law (rejection keeps the shape inside [d_min, d_max])
+double draw_one(SizeLaw law, double d, double sigma, double d_min, double d_max, Rng& rng) {
+  if (law == SizeLaw::kMono || sigma == 0) return d;
+  for (;;) {
+    const double z = rng.normal();
+    const double di = law == SizeLaw::kNormal ? d + sigma * z : d * std::exp(sigma * z);
+    if (di >= d_min && di <= d_max) return di;
+  }
+}
+}  // namespace
+
+std::vector<double> draw_diameters(int n, SizeLaw law, double d, double sigma, double d_min,
+                                   double d_max, Rng& rng) {
+  std::vector<double> out(n, d);
+  for (int i = 0; i < n; ++i) out[i] = draw_one(law, d, sigma, d_min, d_max, rng);
+  return out;
+}
+
+std::vector<double> draw_diameters_to_volume(double volume, SizeLaw law, double d, double sigma,
+                                             double d_min, double d_max, Rng& rng) {
+  std::vector<double> out;
+  double total = 0;
+  for (;;) {
+    const double di = draw_one(law, d, sigma, d_min, d_max, rng);
+    const double vi = phys::sphere_volume(di);
+    // stop where the total is nearest to the target: before this one if it overshoots more
+    // than half its volume (the drawn one is then discarded; the rng has moved on anyway)
+    if (total + 0.5 * vi > volume) break;
+    out.push_back(di);
+    total += vi;
+  }
+  return out;
+}
+
+bool place_random(const std::vector<double>& radius, double lx, double ly, double height,
+                  Rng& rng, std::vector<Vec3>& x, std::string& why) {
+  const int n = static_cast<int>(radius.size());
+  x.assign(n, Vec3::Zero());
+  if (n == 0) return true;
+  const double rmax = *std::max_element(radius.begin(), radius.end());
+  // cell grid of size >= 2 rmax for the overlap test
+  const int nx = std::max(1, static_cast<int>(lx / (2 * rmax)));
+  const int ny = std::max(1, static_cast<int>(ly / (2 * rmax)));
+  const int nz = std::max(1, static_cast<int>(height / (2 * rmax)));
+  const double cx = lx / nx, cy = ly / ny, cz = height / nz;
+  std::vector<std::vector<int>> cells(static_cast<size_t>(nx) * ny * nz);
+  auto cell = [&](int ix, int iy, int iz) -> std::vector<int>& {
+    return cells[(static_cast<size_t>(iz) * ny + iy) * nx + ix];
+  };
+  // largest first: big spheres are hardest to fit
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return radius[a] > radius[b]; });
+  const int max_tries = 20000;
+  for (int i : order) {
+    const double a = radius[i];
+    if (height < 2 * a) { why = "the liquid height is below one particle diameter"; return false; }
+    if (lx < 2 * a || ly < 2 * a) {
+      why = "the periodic box is narrower than one particle diameter (a sphere would overlap its own image)";
+      return false;
+    }
+    bool placed = false;
+    for (int t = 0; t < max_tries && !placed; ++t) {
+      const Vec3 p(lx * rng.uniform(), ly * rng.uniform(), a + (height - 2 * a) * rng.uniform());
+      const int ix = std::min(nx - 1, static_cast<int>(p.x() / cx));
+      const int iy = std::min(ny - 1, static_cast<int>(p.y() / cy));
+      const int iz = std::min(nz - 1, static_cast<int>(p.z() / cz));
+      bool ok = true;
+      for (int dz = -1; dz <= 1 && ok; ++dz) {
+        const int jz = iz + dz;
+        if (jz < 0 || jz >= nz) continue;
+        for (int dy = -1; dy <= 1 && ok; ++dy)
+          for (int dx = -1; dx <= 1 && ok; ++dx) {
+            const int jx = ((ix + dx) % nx + nx) % nx, jy = ((iy + dy) % ny + ny) % ny;
+            for (int j : cell(jx, jy, jz)) {
+              Vec3 d = p - x[j];
+              d.x() -= lx * std::round(d.x() / lx);
+              d.y() -= ly * std::round(d.y() / ly);
+              const double rr = a + radius[j];
+              if (d.squaredNorm() < rr * rr) { ok = false; break; }
+            }
+          }
+      }
+      if (ok) {
+        x[i] = p;
+        cell(ix, iy, iz).push_back(i);
+        placed = true;
+      }
+    }
+    if (!placed) {
+      why = "random placement found no free spot after " + std::to_string(max_tries) +
+            " tries (the suspension is too concentrated for random sequential placement; "
+            "lower particles.solids_volume_fraction below ~0.3 or raise domain.liquid_height_m)";
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace magfilt

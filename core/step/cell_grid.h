@@ -1,0 +1,76 @@
+// cell_grid.h: the linked-cell grid of the neighbour search (paper 3.2 "detecting
+// neighbouring particles"): periodic cells in x and y over the box, open in z over the
+// particles' extent; shared by the near and far list builders (neighbor.cc, near_list.cc).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/model/model.h"
+#include "core/step/state.h"
+
+namespace magfilt::detail {
+
+struct Grid {
+  int nx, ny, nz;
+  double cx, cy, cz, z0;
+  int kx, ky, kz;  // stencil half-width in cells
+
+  int cells() const { return nx * ny * nz; }
+  void cell_of(const Vec3& p, int& ix, int& iy, int& iz) const {
+    ix = std::clamp(static_cast<int>(p.x() / cx), 0, nx - 1);
+    iy = std::clamp(static_cast<int>(p.y() / cy), 0, ny - 1);
+    iz = std::clamp(static_cast<int>((p.z() - z0) / cz), 0, nz - 1);
+  }
+  int index(int ix, int iy, int iz) const { return (iz * ny + iy) * nx + ix; }
+
+  // calls fn(cell, shx, shy) for every cell of the stencil around cell (ix, iy, iz), with
+  // the periodic image shift (in box lengths) that maps the wrapped cell back next to it
+  template <class Fn>
+  [[gnu::always_inline]] void for_each_stencil_cell(int ix, int iy, int iz, Fn&& fn) const {
+    for (int dz = -kz; dz <= kz; ++dz) {
+      const int jz = iz + dz;
+      if (jz < 0 || jz >= nz) continue;
+      for (int dy = -ky; dy <= ky; ++dy) {
+        const int wy = iy + dy;
+        const int shy = static_cast<int>(std::floor(static_cast<double>(wy) / ny));
+        const int jy = wy - shy * ny;
+        for (int dx = -kx; dx <= kx; ++dx) {
+          const int wx = ix + dx;
+          const int shx = static_cast<int>(std::floor(static_cast<double>(wx) / nx));
+          fn(index(wx - shx * nx, jy, jz), shx, shy);
+        }
+      }
+    }
+  }
+};
+
+// cells at least `reach` wide; the stencil reaches ceil(reach / cell) cells each way, so a
+// box narrower than the reach yields several images of one particle, each with its shift
+inline Grid make_grid(const Model& m, const State& s, double reach) {
+  Grid g{};
+  double zmin = 0, zmax = 0;
+  if (!s.x.empty()) {
+    zmin = zmax = s.x[0].z();
+    for (const auto& p : s.x) { zmin = std::min(zmin, p.z()); zmax = std::max(zmax, p.z()); }
+  }
+  g.nx = std::max(1, static_cast<int>(m.lx / reach));
+  g.ny = std::max(1, static_cast<int>(m.ly / reach));
+  g.cx = m.lx / g.nx;
+  g.cy = m.ly / g.ny;
+  g.z0 = zmin;
+  g.cz = reach;
+  g.nz = std::max(1, static_cast<int>((zmax - zmin) / reach) + 1);
+  g.kx = static_cast<int>(std::ceil(reach / g.cx));
+  g.ky = static_cast<int>(std::ceil(reach / g.cy));
+  g.kz = 1;
+  return g;
+}
+
+inline double max_radius(const Model& m) {
+  double rmax = 0;
+  for (double r : m.radius) rmax = std::max(rmax, r);
+  return rmax;
+}
+
+}  // namespace magfilt::detail

@@ -1,0 +1,142 @@
+#include "core/step/force_stage.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+#include "core/laws/contact.h"
+#include "core/step/pair_loop.h"
+#include "core/step/parallel.h"
+#include "core/terms/lists.h"
+
+namespace magfilt {
+
+Vec3 fluid_velocity(const Model& m, const FlowState& f, double z) {
+  if (!m.on.flow || f.u == 0) return Vec3::Zero();
+  // interstitial velocity u/eps inside the profiled bed, superficial u above it (docs/physics.md §6.5)
+  double eps = 1.0;
+  if (f.profile_dz > 0 && z >= 0) {
+    const auto k = static_cast<size_t>(z / f.profile_dz);
+    if (k < f.porosity_profile.size()) eps = std::max(f.porosity_profile[k], 0.05);
+  }
+  return Vec3(0, 0, -f.u / eps);
+}
+
+namespace {
+
+// contact of particle i with a flat wall (filter medium below, liquid surface above).
+// same soft-sphere law as between particles (paper 3.2), wall at rest, m* = m_i, R* = a_i.
+inline void wall_contact(const Model& m, State& s, int i, double overlap, const Vec3& n,
+                         Vec3* xi, double dt, bool commit, Vec3& fi, Vec3& ti,
+                         double& max_overlap) {
+  const double a = m.radius[i];
+  Vec3 v_rel = s.v[i];
+  if (m.on.rotation) v_rel += s.omega[i].cross(-a * n);
+  const forces::ContactKinematics k{overlap, n, v_rel, m.mass[i], a};
+  const double fn = forces::normal_force(m.contact, k);
+  fi += fn * n;
+  // tangential history exists only with friction (xi null without it)
+  if (xi) {
+    const Vec3 ft = forces::tangential_force(m.contact, k, fn, dt, *xi, commit);
+    fi += ft;
+    if (m.on.rotation) ti += (-a * n).cross(ft);
+  }
+  max_overlap = std::max(max_overlap, overlap / (2 * a));
+}
+
+// per-particle terms of the subset T... (terms/lists.h BodyTerms), walls, and the held
+// far dipole part on particles [begin, end): each i writes only its own f, torque and
+// wall history, so ranges run on different threads (any partition, the same bits).
+template <class Terms>
+struct BodyRange;
+template <class... T>
+struct BodyRange<std::tuple<T...>> {
+  template <class Subset, int>
+  static constexpr void (*get())(const Model&, State&, double, bool, int, int, double&) {
+    return &BodyRange<Subset>::run;
+  }
+  static void run(const Model& m, State& s, double dt, bool commit, int begin, int end,
+                  double& max_overlap) {
+    for (int i = begin; i < end; ++i) {
+      Vec3 f = Vec3::Zero();
+      ((f += T::force(m, s, i)), ...);
+      s.f[i] = f;
+      if (m.on.rotation) s.torque[i].setZero();
+    }
+    // boundaries: filter medium at z = 0, liquid surface above (paper 3.2)
+    const double top = s.flow.liquid_height;
+    for (int i = begin; i < end; ++i) {
+      Vec3 ti = Vec3::Zero();
+      const double a = m.radius[i];
+      const double z = s.x[i].z();
+      Vec3* wall_xi = m.on.tangential ? &s.wall_hist[i] : nullptr;
+      Vec3* top_xi = m.on.tangential ? &s.top_hist[i] : nullptr;
+      if (z < a) wall_contact(m, s, i, a - z, Vec3(0, 0, 1), wall_xi, dt, commit, s.f[i], ti, max_overlap);
+      else if (commit && wall_xi) wall_xi->setZero();
+      if (top > 0 && z > top - a)
+        wall_contact(m, s, i, z - (top - a), Vec3(0, 0, -1), top_xi, dt, commit, s.f[i], ti, max_overlap);
+      else if (commit && top_xi) top_xi->setZero();
+      if (m.on.rotation) s.torque[i] += ti;
+    }
+    // the far dipole part, held between its updates (terms/dipole.h)
+    if (m.on.dipole)
+      for (int i = begin; i < end; ++i) s.f[i] += s.f_far[i];
+  }
+};
+
+using BodyFn = void (*)(const Model&, State&, double, bool, int, int, double&);
+
+BodyFn body_fn(const Model& m) {
+  using D = terms::Dispatch<terms::BodyTerms, 0, BodyRange<std::tuple<>>>;
+  return D::pick(terms::active_mask<terms::BodyTerms>(m), 0);
+}
+
+}  // namespace
+
+void compute_far_forces(const Model& m, State& s, ThreadPool* pool) {
+  auto body = [&](int, int begin, int end) { terms::MagneticDipole::far_range(m, s, begin, end); };
+  if (pool) pool->for_chunks(m.n, body);
+  else body(0, 0, m.n);
+}
+
+void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool* pool) {
+  // the far dipole part at its interval (every evaluation when it is 1), held between
+  if (m.on.dipole && (m.dipole_far_every <= 1 || (s.step % m.dipole_far_every == 0 && s.far_step != s.step))) {
+    compute_far_forces(m, s, pool);
+    s.far_step = s.step;
+  }
+  const BodyFn body_terms = body_fn(m);
+  // the threaded loop needs the per-entry results (sized for numerics.threads > 1)
+  if (!pool || pool->chunks_for(m.n) <= 1 || s.pair.ef.size() != s.near.j.size()) {
+    double ov = 0;
+    body_terms(m, s, dt, commit, 0, m.n, ov);
+    gather_slots(m, s, 0, m.n);
+    pair_rows(m, s, dt, commit, true, 0, m.n, ov);
+    add_slot_sums(m, s, 0, m.n);
+    s.max_overlap_rel = ov;
+    return;
+  }
+  // three passes over fixed chunks (any thread takes any chunk): per-particle terms and
+  // the slots; the pair rows; the pair sums in the serial scatter's order (pair_loop.cc).
+  // the largest overlap is reduced per chunk (max is exact: order does not matter)
+  PartSlot* slot = pool->chunk_slots();
+  auto first = [&](int chunk, int begin, int end) {
+    slot[chunk].value = 0;
+    body_terms(m, s, dt, commit, begin, end, slot[chunk].value);
+    gather_slots(m, s, begin, end);
+  };
+  pool->for_chunks(m.n, first);
+  const int chunks = pool->chunks_for(m.n);
+  auto rows = [&](int chunk, int begin, int end) {
+    pair_rows(m, s, dt, commit, false, begin, end, slot[chunk].value);
+  };
+  pool->for_chunks(m.n, rows);
+  auto reduce = [&](int, int begin, int end) { reduce_pairs(m, s, begin, end); };
+  pool->for_chunks(m.n, reduce);
+  double ov = 0;
+  for (int c = 0; c < chunks; ++c) ov = std::max(ov, slot[c].value);
+  s.max_overlap_rel = ov;
+}
+
+}  // namespace magfilt

@@ -1,0 +1,181 @@
+// near_list.cc: the half near list in spatial order (neighbor.h build_near_list).
+// particles are counting-sorted by cell (O(N)), the list holds each pair image once, and
+// one tangential spring per contact is carried over by the particles' ids, also when
+// the spatial order, the row owning the pair, or a periodic wrap changed.
+#include <algorithm>
+#include <cmath>
+
+#include "core/step/cell_grid.h"
+#include "core/step/neighbor.h"
+
+namespace magfilt {
+
+namespace {
+
+// a pair image seen from the lower id: lo < hi, or lo == hi with a positive shift (a
+// particle's own periodic image). sign: -1 when the entry was seen from the other side
+// (its spring and shift are negated).
+struct Canon {
+  int lo, hi, sx, sy;
+  double sign;
+};
+inline Canon canonical(int a, int b, int sx, int sy) {
+  if (a < b || (a == b && (sx > 0 || (sx == 0 && sy > 0)))) return {a, b, sx, sy, 1.0};
+  return {b, a, -sx, -sy, -1.0};
+}
+
+// the springs of the current list (before the new order), by lower id into the carry
+// buckets. a wrap since the last build moved particle a by wrap_s[a] box lengths, so the
+// old image (b, s) of a is now (b, s - wrap_s[a] + wrap_s[b]).
+void collect_springs(const Model& m, State& s) {
+  const int n = m.n;
+  const PairList& L = s.near;
+  s.carry_off.assign(n + 1, 0);
+  if (static_cast<int>(L.offset.size()) != n + 1 || L.hist.size() != L.j.size() ||
+      static_cast<int>(s.slot_id.size()) != n)
+    return;
+  const bool wrapped = static_cast<int>(s.wrap_sx.size()) == n;
+  auto each = [&](auto&& f) {
+    for (int p = 0; p < n; ++p)
+      for (int k = L.offset[p]; k < L.offset[p + 1]; ++k) {
+        if (L.hist[k].isZero(0.0)) continue;
+        const int a = s.slot_id[p], b = s.slot_id[L.j[k]];
+        int sx = L.sx[k], sy = L.sy[k];
+        if (wrapped) {
+          sx += s.wrap_sx[b] - s.wrap_sx[a];
+          sy += s.wrap_sy[b] - s.wrap_sy[a];
+        }
+        f(canonical(a, b, sx, sy), L.hist[k]);
+      }
+  };
+  each([&](const Canon& c, const Vec3&) { ++s.carry_off[c.lo + 1]; });
+  for (int i = 0; i < n; ++i) s.carry_off[i + 1] += s.carry_off[i];
+  const int total = s.carry_off[n];
+  s.carry_j.resize(total);
+  s.carry_sx.resize(total);
+  s.carry_sy.resize(total);
+  s.carry_h.resize(total);
+  s.cell_next.resize(n);
+  std::copy(s.carry_off.begin(), s.carry_off.end() - 1, s.cell_next.begin());
+  each([&](const Canon& c, const Vec3& h) {
+    const int e = s.cell_next[c.lo]++;
+    s.carry_j[e] = c.hi;
+    s.carry_sx[e] = static_cast<int8_t>(c.sx);
+    s.carry_sy[e] = static_cast<int8_t>(c.sy);
+    s.carry_h[e] = c.sign * h;
+  });
+}
+
+// the carried spring of the pair image (a, b, shift) seen from a (zero if new)
+Vec3 carried_spring(const State& s, int a, int b, int sx, int sy) {
+  const Canon c = canonical(a, b, sx, sy);
+  for (int e = s.carry_off[c.lo]; e < s.carry_off[c.lo + 1]; ++e)
+    if (s.carry_j[e] == c.hi && s.carry_sx[e] == c.sx && s.carry_sy[e] == c.sy)
+      return c.sign * s.carry_h[e];
+  return Vec3::Zero();
+}
+
+}  // namespace
+
+void build_near_list(const Model& m, State& s) {
+  const int n = m.n;
+  PairList& L = s.near;
+  PairScratch& w = s.pair;
+  const bool history = m.on.tangential;
+  if (history) collect_springs(m, s);
+
+  // spatial order: counting sort by cell (ids increasing within a cell)
+  const double reach = 2 * detail::max_radius(m) + m.near_gap + m.skin;
+  L.cutoff = reach;
+  const detail::Grid g = detail::make_grid(m, s, reach);
+  const int ncell = g.cells();
+  s.cell_start.assign(ncell + 1, 0);
+  s.cell_next.resize(n);
+  for (int id = 0; id < n; ++id) {
+    int ix, iy, iz;
+    g.cell_of(s.x[id], ix, iy, iz);
+    s.cell_next[id] = g.index(ix, iy, iz);
+    ++s.cell_start[s.cell_next[id] + 1];
+  }
+  for (int c = 0; c < ncell; ++c) s.cell_start[c + 1] += s.cell_start[c];
+  s.cell_head.resize(ncell);
+  std::copy(s.cell_start.begin(), s.cell_start.end() - 1, s.cell_head.begin());
+  s.slot_id.resize(n);
+  for (int id = 0; id < n; ++id) s.slot_id[s.cell_head[s.cell_next[id]]++] = id;
+
+  // slots: the constants by slot, and the positions of this build
+  w.hot.resize(n);
+  for (int p = 0; p < n; ++p) {
+    const int id = s.slot_id[p];
+    w.hot[p].x = s.x[id];
+    w.hot[p].a = m.radius[id];
+    w.hot[p].mass = m.mass.empty() ? 0.0 : m.mass[id];
+  }
+
+  // entries: partners q > p in the stencil cells (cells hold contiguous slots), or p's
+  // own images with a positive shift
+  L.clear_entries();
+  L.offset.resize(n + 1);
+  L.offset[0] = 0;
+  for (int p = 0; p < n; ++p) {
+    int ix, iy, iz;
+    g.cell_of(w.hot[p].x, ix, iy, iz);
+    const Vec3 xp = w.hot[p].x;
+    const double rp = w.hot[p].a + m.near_gap + m.skin;
+    g.for_each_stencil_cell(ix, iy, iz, [&](int c, int shx, int shy) {
+      const bool self_ok = shx > 0 || (shx == 0 && shy > 0);
+      const Vec3 shift(shx * m.lx, shy * m.ly, 0.0);
+      for (int q = std::max(s.cell_start[c], p); q < s.cell_start[c + 1]; ++q) {
+        if (q == p && !self_ok) continue;
+        const double rc = rp + w.hot[q].a;
+        if ((xp - w.hot[q].x - shift).squaredNorm() >= rc * rc) continue;
+        L.j.push_back(q);
+        L.sx.push_back(static_cast<int8_t>(shx));
+        L.sy.push_back(static_cast<int8_t>(shy));
+      }
+    });
+    L.offset[p + 1] = L.size();
+  }
+  const int entries = L.size();
+
+  // entries by partner, in increasing entry order (pair_loop.cc reduce_pairs)
+  L.rev_offset.assign(n + 1, 0);
+  for (int k = 0; k < entries; ++k) ++L.rev_offset[L.j[k] + 1];
+  for (int q = 0; q < n; ++q) L.rev_offset[q + 1] += L.rev_offset[q];
+  L.rev_k.resize(entries);
+  std::copy(L.rev_offset.begin(), L.rev_offset.end() - 1, s.cell_next.begin());
+  for (int k = 0; k < entries; ++k) L.rev_k[s.cell_next[L.j[k]]++] = k;
+
+  // per-entry and per-slot scratch of the pair loop (sized within the reservation)
+  if (m.threads > 1 || !w.ef.empty()) {
+    w.ef.resize(entries);
+    w.ec.resize(entries);
+    w.own_f.resize(n);
+    w.own_t.resize(n);
+  }
+  if (static_cast<int>(w.f.size()) != n) w.f.assign(n, Vec3::Zero());
+  if (static_cast<int>(w.t.size()) != n) w.t.assign(n, Vec3::Zero());
+  if (m.on.dipole) w.mom.resize(n);
+
+  if (history) {
+    L.hist.resize(entries);
+    for (int p = 0; p < n; ++p)
+      for (int k = L.offset[p]; k < L.offset[p + 1]; ++k)
+        L.hist[k] = carried_spring(s, s.slot_id[p], s.slot_id[L.j[k]], L.sx[k], L.sy[k]);
+  }
+  ++L.builds;
+}
+
+Vec3 contact_spring(const State& s, int i, int j) {
+  const PairList& L = s.near;
+  if (L.hist.empty()) return Vec3::Zero();
+  for (int p = 0; p + 1 < static_cast<int>(L.offset.size()); ++p)
+    for (int k = L.offset[p]; k < L.offset[p + 1]; ++k) {
+      const int a = s.slot_id[p], b = s.slot_id[L.j[k]];
+      if (a == i && b == j) return L.hist[k];
+      if (a == j && b == i) return -L.hist[k];
+    }
+  return Vec3::Zero();
+}
+
+}  // namespace magfilt

@@ -1,0 +1,200 @@
+#include "core/step/neighbor.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/step/cell_grid.h"
+
+namespace magfilt {
+
+void wrap_positions(const Model& m, State& s) {
+  s.wrap_sx.resize(m.n);
+  s.wrap_sy.resize(m.n);
+  for (int i = 0; i < m.n; ++i) {
+    Vec3& p = s.x[i];
+    double kx = std::floor(p.x() / m.lx), ky = std::floor(p.y() / m.ly);
+    p.x() -= m.lx * kx;
+    p.y() -= m.ly * ky;
+    // floor can return lx exactly for tiny negative inputs
+    if (p.x() >= m.lx) { p.x() -= m.lx; kx += 1; }
+    if (p.y() >= m.ly) { p.y() -= m.ly; ky += 1; }
+    // the shift each particle took: the history carry-over re-keys its contacts by it
+    s.wrap_sx[i] = static_cast<int>(kx);
+    s.wrap_sy[i] = static_cast<int>(ky);
+  }
+}
+
+namespace {
+
+// entry order within one particle's list: by (j, sx, sy), independent of the cell layout.
+inline bool key_less(const PairList& l, int a, int b) {
+  if (l.j[a] != l.j[b]) return l.j[a] < l.j[b];
+  if (l.sx[a] != l.sx[b]) return l.sx[a] < l.sx[b];
+  return l.sy[a] < l.sy[b];
+}
+
+}  // namespace
+
+void build_pair_list(const Model& m, State& s, PairList& list, double extra) {
+  const int n = m.n;
+  const double reach = 2 * detail::max_radius(m) + extra + m.skin;
+  list.cutoff = reach;
+  list.clear_entries();
+  list.offset.assign(n + 1, 0);
+
+  // bin particles into cells (linked cells; scratch kept in the state)
+  const detail::Grid g = detail::make_grid(m, s, reach);
+  const int ncell = g.cells();
+  s.cell_head.assign(ncell, -1);
+  s.cell_next.resize(n);
+  // insert in reverse so that each cell's chain runs in increasing particle index
+  for (int i = n - 1; i >= 0; --i) {
+    int ix, iy, iz;
+    g.cell_of(s.x[i], ix, iy, iz);
+    const int c = g.index(ix, iy, iz);
+    s.cell_next[i] = s.cell_head[c];
+    s.cell_head[c] = i;
+  }
+
+  // gather neighbours of each i over the stencil, with image shifts. the stencil reaches
+  // ceil(reach / cell) cells each way, so a box narrower than the reach yields several
+  // images of the same j (and of i itself), each with its own shift
+  for (int i = 0; i < n; ++i) {
+    int ix, iy, iz;
+    g.cell_of(s.x[i], ix, iy, iz);
+    const Vec3 xi = s.x[i];
+    const double ri = m.radius[i] + extra + m.skin;
+    const int begin = list.size();
+    g.for_each_stencil_cell(ix, iy, iz, [&](int c, int shx, int shy) {
+      const Vec3 shift(shx * m.lx, shy * m.ly, 0.0);
+      for (int j = s.cell_head[c]; j >= 0; j = s.cell_next[j]) {
+        if (j == i && shx == 0 && shy == 0) continue;
+        const double rc = ri + m.radius[j];
+        if ((xi - s.x[j] - shift).squaredNorm() >= rc * rc) continue;
+        list.j.push_back(j);
+        list.sx.push_back(static_cast<int8_t>(shx));
+        list.sy.push_back(static_cast<int8_t>(shy));
+      }
+    });
+    // fixed order within i (insertion sort in place: lists per particle are short)
+    const int end = list.size();
+    for (int a = begin + 1; a < end; ++a) {
+      for (int b = a; b > begin && key_less(list, b, b - 1); --b) {
+        std::swap(list.j[b], list.j[b - 1]);
+        std::swap(list.sx[b], list.sx[b - 1]);
+        std::swap(list.sy[b], list.sy[b - 1]);
+      }
+    }
+    list.offset[i + 1] = end;
+  }
+
+  ++list.builds;
+}
+
+namespace {
+// entries per particle for a list reach R in a packing of solid fraction 0.64 of spheres
+// of radius a: the centres within R of one centre, 0.64 (R/a)^3 (and at least 13)
+size_t packed_entries(const Model& m, double gap) {
+  const double a = 0.5 * m.d_min;
+  const double reach = m.d_max + gap + m.skin;
+  return static_cast<size_t>(std::max(13.0, std::ceil(0.64 * std::pow(reach / a, 3)))) + 1;
+}
+void reserve_list(PairList& l, size_t entries, bool history) {
+  l.j.reserve(entries);
+  l.sx.reserve(entries);
+  l.sy.reserve(entries);
+  if (history) l.hist.reserve(entries);
+}
+}  // namespace
+
+void reserve_lists(const Model& m, State& s) {
+  const size_t n = static_cast<size_t>(m.n);
+  // the near list is a half list: each pair once (and at least 7 per particle)
+  const size_t near = n * (packed_entries(m, m.near_gap) / 2 + 1);
+  const size_t far = m.on.dipole ? n * packed_entries(m, m.far_gap + m.far_skin_extra) : 0;
+  reserve_list(s.near, near, m.on.tangential);
+  reserve_list(s.far, far, false);
+  s.near.offset.reserve(n + 1);
+  s.far.offset.reserve(n + 1);
+  s.near.rev_offset.reserve(n + 1);
+  s.near.rev_k.reserve(near);
+  s.slot_id.reserve(n);
+  s.carry_off.reserve(n + 1);
+  if (m.on.tangential) {
+    s.carry_j.reserve(near);
+    s.carry_sx.reserve(near);
+    s.carry_sy.reserve(near);
+    s.carry_h.reserve(near);
+  }
+  PairScratch& w = s.pair;
+  w.hot.reserve(n);
+  w.f.assign(n, Vec3::Zero());
+  w.t.assign(n, Vec3::Zero());
+  if (m.on.dipole) {
+    w.mom.reserve(n);
+    s.f_far.assign(n, Vec3::Zero());
+  }
+  // per-entry results: the threaded loop only
+  if (m.threads > 1) {
+    w.ef.reserve(near);
+    w.ec.reserve(near);
+    w.own_f.reserve(n);
+    w.own_t.reserve(n);
+  }
+  // cells: the grid spans at most the liquid height (plus the walls' overlap) in z
+  double rmax = 0;
+  for (double r : m.radius) rmax = std::max(rmax, r);
+  const double reach = 2 * rmax + std::min(m.near_gap, m.far_gap > 0 ? m.far_gap : m.near_gap) + m.skin;
+  const size_t nx = std::max(1, static_cast<int>(m.lx / reach));
+  const size_t ny = std::max(1, static_cast<int>(m.ly / reach));
+  const size_t nz = static_cast<size_t>(std::max(m.liquid_height0, m.d_max) / reach) + 3;
+  s.cell_head.reserve(nx * ny * nz);
+  s.cell_start.reserve(nx * ny * nz + 1);
+  s.cell_next.reserve(n);
+}
+
+bool lists_need_rebuild(const Model& m, const State& s) {
+  const double lim2 = 0.25 * m.skin * m.skin;
+  for (int i = 0; i < m.n; ++i)
+    if ((s.x[i] - s.x_at_build[i]).squaredNorm() > lim2) return true;
+  return false;
+}
+
+void rebuild_lists(const Model& m, State& s) {
+  wrap_positions(m, s);
+  build_near_list(m, s);
+  if (m.on.dipole) {
+    // the far list holds while no particle moved more than (skin + far_skin_extra)/2
+    // since its build; checked here, at a near rebuild, with the near skin to spare
+    const int n = m.n;
+    const double lim = 0.5 * m.far_skin_extra;
+    bool due = s.far.builds == 0 || static_cast<int>(s.x_at_far_build.size()) != n || !(lim > 0);
+    const bool wrapped = static_cast<int>(s.wrap_sx.size()) == n;
+    for (int i = 0; i < n && !due; ++i) {
+      Vec3 x0 = s.x_at_far_build[i];
+      if (wrapped) x0 -= Vec3(s.wrap_sx[i] * m.lx, s.wrap_sy[i] * m.ly, 0.0);
+      due = (s.x[i] - x0).squaredNorm() > lim * lim;
+    }
+    if (due) {
+      build_pair_list(m, s, s.far, m.far_gap + m.far_skin_extra);
+      s.x_at_far_build = s.x;
+    } else if (wrapped) {
+      // the wrap moved particles by whole boxes: re-key the images, shift the build positions
+      PairList& L = s.far;
+      for (int i = 0; i < n; ++i) {
+        for (int k = L.offset[i]; k < L.offset[i + 1]; ++k) {
+          const int j = L.j[k];
+          L.sx[k] = static_cast<int8_t>(L.sx[k] - s.wrap_sx[i] + s.wrap_sx[j]);
+          L.sy[k] = static_cast<int8_t>(L.sy[k] - s.wrap_sy[i] + s.wrap_sy[j]);
+        }
+        s.x_at_far_build[i] -= Vec3(s.wrap_sx[i] * m.lx, s.wrap_sy[i] * m.ly, 0.0);
+      }
+    }
+  }
+  // the lists now use the wrapped positions: the wrap shifts are consumed
+  std::fill(s.wrap_sx.begin(), s.wrap_sx.end(), 0);
+  std::fill(s.wrap_sy.begin(), s.wrap_sy.end(), 0);
+  s.x_at_build = s.x;
+}
+
+}  // namespace magfilt

@@ -1,0 +1,41 @@
+// neighbor.h: cell list + Verlet list with a skin and periodic images in x and y
+// (paper 3.2 "detecting neighbouring particles").
+#pragma once
+
+#include "core/model/model.h"
+#include "core/step/state.h"
+
+namespace magfilt {
+
+// wrap x and y of every particle into [0, lx) x [0, ly). only called at list builds, so
+// the image shifts stored in the lists stay valid between builds. records the shift of
+// each particle (s.wrap_sx, s.wrap_sy) for the history carry-over of the next build.
+void wrap_positions(const Model& m, State& s);
+
+// builds the FULL list `list` (rows and entries are particle ids, both directions) with
+// every pair whose centre distance is below reach(i, j) + skin, where reach = a_i + a_j
+// + extra. entries of each i are sorted by (j, sx, sy). the far (dipole) list.
+void build_pair_list(const Model& m, State& s, PairList& list, double extra);
+
+// builds the HALF near list s.near (state.h) in the spatial order of the cells (s.slot_id)
+// with reach a_i + a_j + m.near_gap + skin. keeps one tangential spring per contact that
+// stays in the list (it survives rebuilds, re-sorts and periodic wraps). no allocation
+// after reserve_lists().
+void build_near_list(const Model& m, State& s);
+
+// the tangential spring of the contact of particles (ids) i and j, seen from i (zero when
+// they are not in contact); for tests and diagnostics, O(list size).
+Vec3 contact_spring(const State& s, int i, int j);
+
+// largest displacement since the last build > skin/2: the lists must be rebuilt.
+bool lists_need_rebuild(const Model& m, const State& s);
+
+// reserves every list, its scratch and the cell grid for the densest state the scene can
+// reach (a random close packing, solid fraction 0.64, over the whole liquid height), so
+// that no later build allocates. called once by make_state().
+void reserve_lists(const Model& m, State& s);
+
+// rebuilds every list the model uses and records the build positions.
+void rebuild_lists(const Model& m, State& s);
+
+}  // namespace magfilt

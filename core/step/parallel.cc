@@ -1,0 +1,106 @@
+#include "core/step/parallel.h"
+
+#include <algorithm>
+
+namespace magfilt {
+
+namespace {
+// spin this many times on the flag before sleeping on it: a step's force loops follow
+// each other within microseconds, so a short spin saves the futex round trip.
+constexpr int kSpin = 1000;
+
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+
+// waits until `a` differs from `old` (spin, then block).
+inline uint32_t wait_change(const std::atomic<uint32_t>& a, uint32_t old) {
+  for (int k = 0; k < kSpin; ++k) {
+    const uint32_t v = a.load(std::memory_order_acquire);
+    if (v != old) return v;
+    cpu_relax();
+  }
+  uint32_t v;
+  while ((v = a.load(std::memory_order_acquire)) == old) a.wait(old, std::memory_order_acquire);
+  return v;
+}
+}  // namespace
+
+ThreadPool::ThreadPool(int threads)
+    : threads_(std::max(1, threads)), slots_(threads_), chunk_slots_(kMaxChunks) {
+  workers_.reserve(threads_ - 1);
+  for (int w = 1; w < threads_; ++w) workers_.emplace_back([this] { worker(); });
+}
+
+ThreadPool::~ThreadPool() {
+  stop_ = true;
+  gen_.fetch_add(1, std::memory_order_release);
+  gen_.notify_all();
+  for (auto& t : workers_) t.join();
+}
+
+int ThreadPool::chunks_for(int n, int min_per_chunk) const {
+  if (threads_ <= 1 || n <= 0) return 1;
+  return std::clamp(n / std::max(1, min_per_chunk), 1, std::min(kMaxChunks, kChunksPerThread * threads_));
+}
+
+int ThreadPool::parts_for(int n, int min_per_part) const {
+  if (threads_ <= 1 || n <= 0) return 1;
+  return std::clamp(n / std::max(1, min_per_part), 1, threads_);
+}
+
+void ThreadPool::run_part(Fn fn, void* ctx, int n, int parts, int part) {
+  // static partition: the same ranges for the same (n, parts) on every call
+  const int begin = static_cast<int>(static_cast<int64_t>(n) * part / parts);
+  const int end = static_cast<int>(static_cast<int64_t>(n) * (part + 1) / parts);
+  fn(ctx, part, begin, end);
+}
+
+void ThreadPool::take_chunks() {
+  for (;;) {
+    const uint64_t t = token_.fetch_add(1, std::memory_order_acq_rel);
+    const auto chunk = static_cast<uint32_t>(t & 0xffffffffu);
+    const auto chunks = static_cast<uint32_t>((t >> 32) & 0xffffu);
+    if (chunk >= chunks) return;
+    // the job cannot finish while this chunk is held: its descriptor is stable
+    run_part(fn_, ctx_, n_, static_cast<int>(chunks), static_cast<int>(chunk));
+    if (finished_.fetch_add(1, std::memory_order_acq_rel) + 1 == chunks) finished_.notify_one();
+  }
+}
+
+void ThreadPool::dispatch_chunks(Fn fn, void* ctx, int n, int chunks) {
+  fn_ = fn;
+  ctx_ = ctx;
+  n_ = n;
+  finished_.store(0, std::memory_order_relaxed);
+  const uint32_t g = gen_.load(std::memory_order_relaxed) + 1;
+  token_.store((static_cast<uint64_t>(g & 0xffffu) << 48) | (static_cast<uint64_t>(chunks) << 32),
+               std::memory_order_release);
+  gen_.store(g, std::memory_order_release);
+  gen_.notify_all();
+  take_chunks();
+  // the workers still running a chunk finish it; the others may not even have woken up
+  const auto target = static_cast<uint32_t>(chunks);
+  uint32_t d = finished_.load(std::memory_order_acquire);
+  for (int k = 0; k < kSpin && d != target; ++k) {
+    cpu_relax();
+    d = finished_.load(std::memory_order_acquire);
+  }
+  while (d != target) {
+    finished_.wait(d, std::memory_order_acquire);
+    d = finished_.load(std::memory_order_acquire);
+  }
+}
+
+void ThreadPool::worker() {
+  uint32_t seen = 0;
+  for (;;) {
+    seen = wait_change(gen_, seen);
+    if (stop_) return;
+    take_chunks();
+  }
+}
+
+}  // namespace magfilt

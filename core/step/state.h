@@ -1,0 +1,150 @@
+// state.h: the mutable state of a run. hot per-particle arrays first (read every step,
+// one array per quantity), per-contact history inside the neighbour lists, cold
+// diagnostics last. sized once by make_state(); a step never allocates.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/filtration/cake.h"
+#include "core/filtration/tortuosity.h"
+#include "core/model/model.h"
+
+namespace magfilt {
+
+// a neighbour list in CSR form. entry k of row i is the image of j[k] shifted by
+// (sx[k] lx, sy[k] ly, 0): r_ij = x_i - (x_j + shift).
+//   far list (dipole, mutual moments): FULL (both directions), rows and j are particle
+//     ids; every i sums its own entries (thread-count independent).
+//   near list (contact, DLVO, near dipole): HALF (each pair image once, Newton's third
+//     law), rows and j are SLOTS of the spatial order State::slot_id; an entry of row p
+//     has j > p, or j == p with a positive shift (a particle's own periodic image).
+//     rev_offset/rev_k list, per slot q, the entries k whose partner is q (increasing
+//     k): the threaded loop gathers -F_k through them in the order a serial scatter
+//     adds them (pair_loop.cc), so sums are bit-identical for any thread count.
+struct PairList {
+  std::vector<int> offset;  // rows + 1
+  std::vector<int> j;
+  std::vector<int8_t> sx, sy;
+  // per-contact tangential displacement (paper eq. 15), seen from the row's particle;
+  // near list with friction only. one per contact.
+  std::vector<Vec3> hist;
+  std::vector<int> rev_offset, rev_k;  // near list: entries by partner (rows + 1, size())
+  double cutoff = 0;  // list radius = interaction cut-off + skin [m]
+  int builds = 0;
+  void clear_entries() { j.clear(); sx.clear(); sy.clear(); hist.clear(); }
+  int size() const { return static_cast<int>(j.size()); }
+};
+
+// what the pair loop reads of one particle, in the spatial order of the last list build:
+// position and radius first (every list entry reads them), velocity, mass and spin
+// second (entries in contact only). 96 bytes, 1.5 cache lines; gathered from the state's
+// per-quantity arrays at every force evaluation (pair_loop.cc).
+struct PairSlot {
+  Vec3 x;
+  double a;
+  Vec3 v;
+  double mass;
+  Vec3 w;
+  double pad;
+};
+
+// per-entry pair results of the threaded near loop and the per-slot sums.
+struct PairScratch {
+  std::vector<PairSlot> hot;       // slots
+  std::vector<Vec3> mom;           // moments per slot (dipoles on)
+  std::vector<Vec3> f, t;          // pair force and torque per slot
+  std::vector<Vec3> own_f, own_t;  // the row's own sums (threaded loop)
+  std::vector<Vec3> ef, ec;        // per entry: force on the row particle, n x F_t
+};
+
+// flow and cake quantities (updated at the flow / analysis intervals).
+struct FlowState {
+  double liquid_height = 0;     // [m]
+  double filtrate_volume = 0;   // [m^3]
+  double u = 0;                 // superficial velocity [m/s]
+  double u0 = 0;                // first superficial velocity, for stop.min_rate_fraction
+  double pressure = 0;          // [Pa]
+  double cake_resistance = 0;   // R_c [1/m]
+  double cake_height = 0;       // [m]
+  double cake_porosity = 0;
+  int64_t cake_particles = 0;
+  double tortuosity_used = 0;
+  // highest cake particle top above the medium [m]: the liquid surface stops there
+  double cake_top = 0;
+  // last nonzero superficial velocity [m/s] (the speed criterion of the cake detection)
+  double u_drive = 0;
+  // set when the falling surface reached the cake top (medium without cake): the
+  // interpolated time within the flow interval [s] (cake formation ends, docs/physics.md §6.4)
+  bool surface_met_cake = false;
+  double t_surface_meets_cake = 0;
+  // measured geometric tortuosity (process.measured_tortuosity) and the cake height at
+  // which it was measured [m]; scratch grows with the cake, not every step
+  double tortuosity_geometric = 0;
+  double tortuosity_at_height = 0;
+  filtration::TortuosityScratch tortuosity_scratch;
+  // porosity profile of the bed for the interstitial fluid velocity (docs/physics.md §6.5)
+  double profile_dz = 0;
+  std::vector<double> porosity_profile;
+};
+
+// movable, not copyable: a run has one state (threads are the caller's, step.h).
+struct State {
+  State() = default;
+  State(const State&) = delete;
+  State& operator=(const State&) = delete;
+  State(State&&) = default;
+  State& operator=(State&&) = default;
+
+  // hot: positions, velocities, forces (and rotation when on)
+  std::vector<Vec3> x, v, f;
+  std::vector<Vec3> omega, torque;
+  // tangential history against the filter medium and the liquid surface (per particle)
+  std::vector<Vec3> wall_hist, top_hist;
+  // magnetic moments (FIXED: along the field; MUTUAL: iterated) and the local fields
+  std::vector<Vec3> m, h_scratch;
+  forces::MutualResult mutual;
+
+  // integrator history (multistep schemes): previous accelerations / derivatives.
+  std::vector<Vec3> a1, a2, aw1, aw2;  // a(t-dt), a(t-2dt), alpha(t-dt), alpha(t-2dt)
+  std::vector<Vec3> v1, v2;            // v(t-dt), v(t-2dt)
+  std::vector<Vec3> xs, vs, ws;        // scratch copies for predictor-corrector schemes
+  int history_steps = 0;               // how many past steps the history holds
+
+  // neighbour lists and the positions at the last build (for the skin criterion)
+  PairList near, far;
+  std::vector<Vec3> x_at_build, x_at_far_build;
+  std::vector<int> cell_head, cell_next;  // cell-list scratch
+  std::vector<int> wrap_sx, wrap_sy;  // box lengths each particle moved by at the last wrap
+  // spatial order of the near list (cell order at the last build): slot -> particle id.
+  // ids, and every per-particle array of the state, keep the scene's order.
+  std::vector<int> slot_id;
+  std::vector<int> cell_start;  // slots of each cell (cell order), cells + 1
+  std::vector<int> carry_off;   // history carry-over: old contacts by lower id (n + 1)
+  std::vector<int> carry_j;     //   the other id, its shift, the spring seen from the lower id
+  std::vector<int8_t> carry_sx, carry_sy;
+  std::vector<Vec3> carry_h;
+  PairScratch pair;
+
+  // long-range dipole part held between its updates (multiple time stepping, paper 3.2):
+  // the far force on each particle [N], evaluated every Model::dipole_far_every steps
+  std::vector<Vec3> f_far;
+  int64_t far_step = -1;  // step of the last far evaluation (-1: none yet)
+
+  // time
+  double t = 0;
+  int64_t step = 0;
+
+  FlowState flow;
+
+  // cake analysis scratch (sized once)
+  filtration::CakeScratch cake_scratch;
+  std::vector<uint8_t> in_cake;
+  std::vector<double> z_scratch, sauter_profile;
+
+  // diagnostics
+  double max_overlap_rel = 0;  // largest overlap / smaller diameter at the last force call
+  double kinetic_energy = 0;
+};
+
+}  // namespace magfilt

@@ -1,0 +1,59 @@
+#include "core/step/step.h"
+
+#include "core/step/force_stage.h"
+#include "core/step/integrate.h"
+#include "core/step/neighbor.h"
+
+namespace magfilt {
+
+double kinetic_energy(const Model& m, const State& s) {
+  double e = 0;
+  for (int i = 0; i < m.n; ++i) e += 0.5 * m.mass[i] * s.v[i].squaredNorm();
+  if (m.on.rotation)
+    for (int i = 0; i < m.n; ++i) e += 0.5 / m.inv_inertia[i] * s.omega[i].squaredNorm();
+  return e;
+}
+
+void update_moments(const Model& m, State& s) {
+  if (!m.on.mutual_dipole) return;
+  const PairList& L = s.far;
+  forces::NeighborCsr csr{L.offset, L.j, L.sx, L.sy, m.lx, m.ly};
+  forces::MutualOptions opt;
+  opt.tol = m.mag.mutual_tol;
+  opt.max_iterations = m.mag.mutual_max_iter;
+  opt.cutoff = m.dipole_cutoff;
+  opt.warm_start = s.step > 0;
+  s.mutual = forces::solve_mutual_moments(s.x, m.mass, m.mag.h0 * m.mag.dir, m.mag.law, csr, opt,
+                                          s.m, s.h_scratch);
+}
+
+void initialize(const Model& m, State& s, ThreadPool* pool) {
+  rebuild_lists(m, s);
+  update_moments(m, s);
+  analysis_stage(m, s);
+  if (m.on.flow) flow_stage(m, s);
+  s.far_step = -1;
+  compute_forces(m, s, m.dt, false, pool);
+  s.kinetic_energy = kinetic_energy(m, s);
+}
+
+void step(const Model& m, State& s, ThreadPool* pool) {
+  // neighbour lists: skin criterion at its interval
+  if (s.step % m.every_neighbor == 0 && lists_need_rebuild(m, s)) rebuild_lists(m, s);
+  // magnetic moments at their interval (paper 3.2 "updating the magnetic moments")
+  if (m.on.mutual_dipole && s.step % m.every_moment == 0) update_moments(m, s);
+  // positions, velocities, and forces at the new state
+  integrate_step(m, s, pool);
+  s.t += m.dt;
+  ++s.step;
+  // liquid flow: filtrate and surface every step (so a sample's V and surface belong to
+  // its time), the velocity from the cake resistance at its interval
+  if (m.on.flow) {
+    advance_filtrate(m, s);
+    if (s.step % m.every_flow == 0) flow_stage(m, s);
+  }
+  // cake surface, porosity (paper: "analyzing the filtration results")
+  if (s.step % m.every_analysis == 0) analysis_stage(m, s);
+}
+
+}  // namespace magfilt
