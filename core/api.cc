@@ -41,11 +41,14 @@ v1::Sample take_sample(const Model& m, const State& s, int64_t seq) {
 // the failure checks (a method that fails says so, loudly): NaN/Inf, overlap beyond
 // the allowed fraction, speeds far beyond any the scene can produce. detection reads the
 // state only; the message (and its allocation) is made once, when something is wrong.
-enum class Health { kOk, kNonFinite, kOverlap, kBlowUp };
+enum class Health { kOk, kNonFinite, kOverlap, kBlowUp, kMomentBound };
 
 Health check_health(const Model& m, const State& s, double v_limit, int& culprit) {
   if (!std::isfinite(s.kinetic_energy)) return Health::kNonFinite;
   if (s.max_overlap_rel > m.contact.max_overlap_rel) return Health::kOverlap;
+  // the dipole cut-off and time step hold for moments up to the a-priori bound only
+  if (m.on.mutual_dipole && s.mutual.max_specific > m.mag.specific_m_bound * (1 + 1e-9))
+    return Health::kMomentBound;
   for (int i = 0; i < m.n; ++i)
     if (s.v[i].squaredNorm() > v_limit * v_limit) { culprit = i; return Health::kBlowUp; }
   return Health::kOk;
@@ -70,6 +73,11 @@ std::string health_message(Health h, const Model& m, const State& s, double v_li
       return "energy blow-up: particle " + std::to_string(culprit) + " moves at " + sig(s.v[culprit].norm(), 3) +
              " m/s, over 100x the fastest speed the scene drives (" + sig(v_limit / 100, 3) + " m/s)" +
              where + hint + "; lower numerics.dt_s";
+    case Health::kMomentBound:
+      return "mutual moments reached M = " + sig(s.mutual.max_specific, 4) + " A m^2/kg, above the bound " +
+             sig(m.mag.specific_m_bound, 4) + " A m^2/kg the dipole cut-off and time step were derived for" +
+             where + "; the beads sit closer than a chain along the field allows (docs/physics.md §3.5); "
+             "use moment_model FIXED or a lower magnetic.mass_susceptibility_m3_per_kg";
     case Health::kOk: break;
   }
   return {};

@@ -8,6 +8,24 @@
 
 namespace magfilt::forces {
 
+double mutual_moment_bound(const MagnetizationLaw& law, double h0, double mass_max,
+                           double d_min) {
+  constexpr double kZeta3 = 1.2020569031595942;  // sum of 1/k^3
+  const double c = 4.0 * kZeta3 * mass_max / (4.0 * phys::pi * d_min * d_min * d_min);
+  double mb = specific_magnetization(law, h0);
+  if (law.kind == MagnetizationLaw::Kind::kLinear) {
+    const double g = law.chi_m * c;  // the chain's feedback per unit moment
+    return g < 1.0 ? mb / (1.0 - g) : std::numeric_limits<double>::infinity();
+  }
+  // saturating laws: monotone fixed-point iteration, bounded by M_s
+  for (int it = 0; it < 10000; ++it) {
+    const double next = specific_magnetization(law, h0 + c * mb);
+    if (next - mb <= 1e-13 * next) return next;
+    mb = next;
+  }
+  return law.m_s;  // M never exceeds M_s
+}
+
 MutualResult solve_mutual_moments(std::span<const Eigen::Vector3d> positions,
                                   std::span<const double> masses,
                                   const Eigen::Vector3d& h0, const MagnetizationLaw& law,
@@ -48,7 +66,7 @@ MutualResult solve_mutual_moments(std::span<const Eigen::Vector3d> positions,
       field_scratch[i] = h;
     }
     // new moments m_i = rho_s V_i M(|H_i|) H_i/|H_i| and the largest change
-    double dmax = 0, mmax = 0;
+    double dmax = 0, mmax = 0, smax = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const Eigen::Vector3d& h = field_scratch[i];
       const double hn = h.norm();
@@ -57,9 +75,11 @@ MutualResult solve_mutual_moments(std::span<const Eigen::Vector3d> positions,
                  : Eigen::Vector3d::Zero();
       dmax = std::max(dmax, (m_new - moments[i]).norm());
       mmax = std::max(mmax, m_new.norm());
+      if (masses[i] > 0) smax = std::max(smax, m_new.norm() / masses[i]);
       moments[i] = m_new;
     }
     res.iterations = it;
+    res.max_specific = smax;
     res.residual = mmax > 0 ? dmax / mmax : 0.0;
     if (res.residual < opt.tol) {
       res.converged = true;

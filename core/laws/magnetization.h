@@ -89,7 +89,18 @@ struct MutualResult {
   int iterations = 0;     // sweeps done
   double residual = 0;    // max |dm| / max |m| of the last sweep
   bool converged = false;
+  double max_specific = 0;  // max |m_i| / (rho_s V_i) over the beads [A m^2/kg]
 };
+
+// a-priori bound on the specific magnetization of the mutual-dipole model (docs/physics.md
+// §3.5): a bead's local field is largest at the middle of an infinite chain along the
+// field, where the neighbours at k d_min (k = 1, 2, ...) on both sides each add the axial
+// field 2 m/(4 pi r^3), in all H_0 + 4 zeta(3) m_max/(4 pi d_min^3). With m_max = mass_max
+// M_b this is the fixed point M_b = M(H_0 + 4 zeta(3) mass_max M_b/(4 pi d_min^3)), reached
+// from M(H_0) upwards (M is increasing and concave). For the linear law it is
+// M(H_0)/(1 - chi_v zeta(3)/6 (d_max/d_min)^3), chi_v = rho_s chi_m; returns +inf where
+// that denominator is <= 0 (no bound: the chain's moments grow without limit).
+double mutual_moment_bound(const MagnetizationLaw& law, double h0, double mass_max, double d_min);
 
 // solves the self-consistent moments of the mutual-dipole model (docs/physics.md §3.5):
 //   m_i = rho_s V_i M(|H_i|) H_i/|H_i|,   H_i = H0 + sum_j dipole_field(m_j, x_i - (x_j + s))

@@ -155,6 +155,19 @@ void compile_magnetic(const v1::Scene& sc, Model& m) {
   m.on.dipole = magnetised && m.n > 1;
   m.on.mutual_dipole = m.on.dipole && g.moment_model() == v1::MUTUAL;
   m.on.magnetic_external = magnetised && mm.grad_b != 0;
+  // the moments the cut-off and time scales must cover (docs/physics.md §3.5)
+  mm.specific_m_bound = mm.specific_m;
+  if (m.on.mutual_dipole) {
+    mm.specific_m_bound =
+        forces::mutual_moment_bound(mm.law, mm.h0, m.rho_s * phys::sphere_volume(m.d_max), m.d_min);
+    if (!std::isfinite(mm.specific_m_bound))
+      fail("magnetic.mass_susceptibility_m3_per_kg",
+           "with moment_model MUTUAL and the LINEAR law, chi_v zeta(3)/6 (d_max/d_min)^3 must be "
+           "below 1 (got " +
+               sig(m.rho_s * mm.law.chi_m * 1.2020569031595942 / 6 * std::pow(m.d_max / m.d_min, 3), 3) +
+               "): a chain's moments would grow without bound; lower the susceptibility or use a "
+               "saturating law (LANGEVIN, FROEHLICH_KENNELLY)");
+  }
   m.moment.assign(m.n, 0.0);
   for (int i = 0; i < m.n; ++i) m.moment[i] = m.mass[i] * mm.specific_m;
 }

@@ -96,6 +96,11 @@ std::string explain_scene(const v1::Scene& scene, const RunOptions& opts) {
     o << "field: B = " << m.mag.b << " T, H = " << m.mag.h0 << " A/m, M(H) = " << m.mag.specific_m
       << " A m^2/kg, moment of a mean bead " << m.rho_s * phys::sphere_volume(m.d_mean) * m.mag.specific_m
       << " A m^2, grad|B| " << m.mag.grad_b << " T/m\n";
+  if (m.on.mutual_dipole)
+    o << "mutual moments: bounded a priori by M = " << m.mag.specific_m_bound << " A m^2/kg ("
+      << m.mag.specific_m_bound / m.mag.specific_m
+      << " x M(H), the middle of an infinite chain along the field); the dipole cut-off, its error "
+         "and the time step use the bound; a run whose moments exceed it fails\n";
   explain_terms(m, o);
   explain_time(m, ts, o);
   o << "intervals [steps]: neighbour check " << m.every_neighbor << ", moments " << m.every_moment

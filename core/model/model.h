@@ -57,6 +57,10 @@ struct MagneticModel {
   forces::MagnetizationLaw law;  // M(H) (docs/physics.md §3.5)
   double h0 = 0;                // applied field strength H = B/mu_0 [A/m]
   double specific_m = 0;        // M(H_0) [A m^2/kg]
+  // the largest M any bead can carry [A m^2/kg]: M(H_0) with fixed moments; with mutual
+  // moments the a-priori chain bound (laws/magnetization.h mutual_moment_bound). the
+  // dipole cut-off, its error and the dipole time scales use it.
+  double specific_m_bound = 0;
   double mutual_tol = 1e-6;
   int mutual_max_iter = 50;
 };

@@ -35,7 +35,7 @@ ContactPair contact_pair(const Model& m) {
   ContactPair c;
   const double a = m.d_max / 2, d = m.d_max;
   if (m.on.dipole) {
-    const double mom = max_mass(m) * m.mag.specific_m;
+    const double mom = max_mass(m) * m.mag.specific_m_bound;
     c.f_attr += forces::head_to_tail_force(mom, mom, d);
     c.u_attr += forces::head_to_tail_energy(mom, mom, d);
   }
@@ -97,7 +97,7 @@ double estimate_max_contact_force(const Model& m) {
   // plus the pair attraction a contact carries in a chain: dipoles along a chain load
   // each bond with zeta(3) = 1.202 times the pair force (sum of n/n^4), vdw at h_min
   const ContactPair c = contact_pair(m);
-  const double mom = max_mass(m) * m.mag.specific_m;
+  const double mom = max_mass(m) * m.mag.specific_m_bound;
   const double f_dip = m.on.dipole ? forces::head_to_tail_force(mom, mom, m.d_max) : 0;
   return reference_force(m) * column + c.f_attr + 0.202 * f_dip;
 }
@@ -119,7 +119,7 @@ void derive_cutoffs(Model& m) {
   if (m.on.dipole) {
     // paper eq. 7 is 1/r^4: the centre distance where the head-to-tail force of the
     // largest moments equals tol * f_ref, at least contact of the largest pair
-    double rc = std::max(forces::dipole_cutoff(max_mass(m) * m.mag.specific_m, m.f_ref, tol), m.d_max);
+    double rc = std::max(forces::dipole_cutoff(max_mass(m) * m.mag.specific_m_bound, m.f_ref, tol), m.d_max);
     const double cap = kDipoleCutoffCapDiameters * m.d_mean;
     if (rc > cap) { rc = cap; m.dipole_cutoff_capped = true; }
     m.dipole_cutoff = rc;

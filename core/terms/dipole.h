@@ -23,7 +23,7 @@ struct MagneticDipole {
 
   // moment of the largest particle in the applied field [A m^2]
   static double max_moment(const Model& m) {
-    return m.rho_s * phys::sphere_volume(m.d_max) * m.mag.specific_m;
+    return m.rho_s * phys::sphere_volume(m.d_max) * m.mag.specific_m_bound;
   }
   // head-to-tail, the largest dipole force at distance r: 6 mu_0 m^2/(4 pi r^4)
   static double max_force(double mom, double r) {
@@ -40,7 +40,7 @@ struct MagneticDipole {
   }
   // head-to-tail dF/dr = 4 F/r of particles of mass `mass` at centre distance r
   static double dfdr(const Model& m, double mass, double r) {
-    const double mom = mass * m.mag.specific_m;
+    const double mom = mass * m.mag.specific_m_bound;
     return 4 * forces::head_to_tail_force(mom, mom, r) / r;
   }
 
