@@ -19,3 +19,9 @@ add_test(NAME e2e.deploy_check
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy_check.sh $<TARGET_FILE_DIR:magfiltd>
                  ${E2E_SCENE} ${PROJECT_SOURCE_DIR}/deploy)
 set_tests_properties(e2e.deploy_check PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+# the Python client (client/python) against a real daemon.
+add_test(NAME e2e.python_client
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_client.sh $<TARGET_FILE_DIR:magfiltd>
+                 ${E2E_SCENE} ${PROJECT_SOURCE_DIR})
+set_tests_properties(e2e.python_client PROPERTIES TIMEOUT 120)

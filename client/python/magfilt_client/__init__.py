@@ -1,0 +1,182 @@
+"""magfilt_client: a Python client for magfiltd (magfilt.v1.JobService over gRPC).
+
+    from magfilt_client import Client
+    c = Client("127.0.0.1:50051")                 # or unix:/path, TLS with tls_ca=...
+    job = c.submit("scenes/quickstart.json", set={"process.pressure_pa": 2e4}, name="20 kPa")
+    for s in c.watch(job):                        # live samples as dicts, until the job ends
+        print(s["t_s"], s["specific_filtrate_m3_per_m2"])
+    final = c.wait(job)                           # the Job as a dict, raises JobFailed
+    rows = c.samples(job)                         # pandas.DataFrame(rows) works
+    res = c.result(job)
+
+Every value is SI, named as in the proto (proto/magfilt/v1/*.proto), e.g. t_s [s],
+filtrate_volume_m3 [m^3], cake_porosity [-]. Rows are plain dicts of proto field names,
+so they go straight into pandas or csv.DictWriter.
+"""
+
+import copy
+import json
+import os
+import pathlib
+from typing import Any, Dict, Iterator, List, Mapping, Optional, Union
+
+import grpc
+from google.protobuf import json_format
+
+from . import _stubs
+
+__all__ = ["Client", "JobFailed", "set_path", "load_scene"]
+
+_m = _stubs.load()
+pb_scene, pb_job, pb_service, rpc = (_m["scene_pb2"], _m["job_pb2"], _m["service_pb2"],
+                                     _m["service_pb2_grpc"])
+
+_FINAL = {"SUCCEEDED", "FAILED", "CANCELLED"}
+
+
+class JobFailed(RuntimeError):
+    """A job that ended FAILED or CANCELLED; .job holds the Job as a dict."""
+
+    def __init__(self, job: Dict[str, Any]):
+        super().__init__(f"job {job.get('id')} ended {job.get('state')}: {job.get('error', '')}")
+        self.job = job
+
+
+def _dict(msg) -> Dict[str, Any]:
+    return json_format.MessageToDict(msg, preserving_proto_field_name=True,
+                                     including_default_value_fields=False)
+
+
+def set_path(scene: Dict[str, Any], path: str, value: Any) -> None:
+    """Sets one scene field by its JSON path (as `magfilt submit --set PATH=VALUE`)."""
+    keys = path.split(".")
+    node = scene
+    for k in keys[:-1]:
+        node = node.setdefault(k, {})
+        if not isinstance(node, dict):
+            raise ValueError(f"--set {path}: {k} is not a message")
+    node[keys[-1]] = value
+
+
+def load_scene(scene: Union[str, os.PathLike, Mapping[str, Any]],
+               set: Optional[Mapping[str, Any]] = None):
+    """A magfilt.v1.Scene from a path or a dict, with `set` overrides; unknown fields raise."""
+    if isinstance(scene, (str, os.PathLike)):
+        data = json.loads(pathlib.Path(scene).read_text())
+    else:
+        data = copy.deepcopy(dict(scene))
+    for path, value in (set or {}).items():
+        set_path(data, path, value)
+    msg = pb_scene.Scene()
+    json_format.ParseDict(data, msg)  # ignore_unknown_fields=False: a typo is an error
+    return msg
+
+
+class Client:
+    """One channel to magfiltd. target: HOST:PORT or unix:PATH.
+
+    token: bearer token (or $MAGFILT_TOKEN); tls_ca: PEM file of the CA for TLS. Without
+    TLS the channel uses gRPC's local credentials on loopback and Unix sockets (the daemon
+    refuses plaintext elsewhere unless run with --insecure).
+    """
+
+    def __init__(self, target: str = "127.0.0.1:50051", token: Optional[str] = None,
+                 tls_ca: Optional[str] = None, timeout: float = 10.0):
+        self.target = target
+        self.timeout = timeout
+        token = token if token is not None else os.environ.get("MAGFILT_TOKEN")
+        if tls_ca:
+            creds = grpc.ssl_channel_credentials(pathlib.Path(tls_ca).read_bytes())
+        elif target.startswith("unix:"):
+            creds = grpc.local_channel_credentials(grpc.LocalConnectionType.UDS)
+        else:
+            creds = grpc.local_channel_credentials(grpc.LocalConnectionType.LOCAL_TCP)
+        if token:
+            creds = grpc.composite_channel_credentials(creds, grpc.access_token_call_credentials(token))
+        self._channel = grpc.secure_channel(target, creds)
+        self._stub = rpc.JobServiceStub(self._channel)
+
+    def close(self) -> None:
+        self._channel.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    # ---- jobs ----
+    def submit(self, scene, set: Optional[Mapping[str, Any]] = None, name: str = "") -> str:
+        """Queues a job; returns its id."""
+        req = pb_service.CreateJobRequest(scene=load_scene(scene, set), display_name=name)
+        return self._stub.CreateJob(req, timeout=self.timeout).id
+
+    def job(self, job_id: str) -> Dict[str, Any]:
+        return _dict(self._stub.GetJob(pb_service.GetJobRequest(id=job_id), timeout=self.timeout))
+
+    def list(self, state: Optional[str] = None) -> List[Dict[str, Any]]:
+        """Every job, newest first (all pages), optionally of one state ("RUNNING", ...)."""
+        out, token = [], ""
+        while True:
+            req = pb_service.ListJobsRequest(page_size=200, page_token=token)
+            if state:
+                req.state = pb_job.JobState.Value(state)
+            resp = self._stub.ListJobs(req, timeout=self.timeout)
+            out += [_dict(j) for j in resp.jobs]
+            token = resp.next_page_token
+            if not token:
+                return out
+
+    def cancel(self, job_id: str) -> Dict[str, Any]:
+        return _dict(self._stub.CancelJob(pb_service.CancelJobRequest(id=job_id), timeout=self.timeout))
+
+    def delete(self, job_id: str) -> None:
+        self._stub.DeleteJob(pb_service.DeleteJobRequest(id=job_id), timeout=self.timeout)
+
+    # ---- progress ----
+    def watch(self, job_id: str, from_seq: int = 0) -> Iterator[Dict[str, Any]]:
+        """Yields every sample (stored ones first, then live) until the job ends."""
+        req = pb_service.WatchJobRequest(id=job_id, from_seq=from_seq)
+        for ev in self._stub.WatchJob(req):
+            if ev.HasField("sample"):
+                yield _dict(ev.sample)
+            elif ev.HasField("job") and pb_job.JobState.Name(ev.job.state) in _FINAL:
+                return
+
+    def wait(self, job_id: str) -> Dict[str, Any]:
+        """Blocks until the job ends; returns it, or raises JobFailed."""
+        for _ in self.watch(job_id):
+            pass
+        j = self.job(job_id)
+        if j.get("state") != "SUCCEEDED":
+            raise JobFailed(j)
+        return j
+
+    # ---- results ----
+    def samples(self, job_id: str) -> List[Dict[str, Any]]:
+        """The stored samples as rows (dicts of proto field names, SI units)."""
+        out, seq = [], 0
+        while True:
+            resp = self._stub.ListSamples(
+                pb_service.ListSamplesRequest(id=job_id, from_seq=seq, page_size=1000),
+                timeout=self.timeout)
+            out += [_dict(s) for s in resp.samples]
+            if not resp.samples or resp.next_seq <= seq:
+                return out
+            seq = resp.next_seq
+
+    def result(self, job_id: str) -> Dict[str, Any]:
+        """The final Result (filtrate, cake, Ruth fit, ...) of a finished job."""
+        return self.job(job_id).get("result", {})
+
+    def particles(self, job_id: str) -> List[Dict[str, Any]]:
+        """Final particle states of a finished job, one row per particle."""
+        out, token = [], ""
+        while True:
+            resp = self._stub.ListParticles(
+                pb_service.ListParticlesRequest(id=job_id, page_size=10000, page_token=token),
+                timeout=self.timeout)
+            out += [_dict(p) for p in resp.particles]
+            token = resp.next_page_token
+            if not token:
+                return out

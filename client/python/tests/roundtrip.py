@@ -1,0 +1,80 @@
+"""Round trip of magfilt_client against a real magfiltd (run by tests/e2e/python_client.sh).
+
+usage: python3 roundtrip.py SERVER SCENE.json TOKEN
+Checks: submit with --set-style overrides and a name; watch streams live samples with
+increasing seq until the job ends; the stored samples equal the watched ones; the result
+and the final particles are there; a typo in a field is refused before anything is sent;
+a cancelled job raises JobFailed; another user's token cannot cancel the job; a missing
+token is UNAUTHENTICATED.
+"""
+
+import sys
+
+import grpc
+
+sys.path.insert(0, __import__("os").path.join(__import__("os").path.dirname(__file__), ".."))
+from magfilt_client import Client, JobFailed, load_scene  # noqa: E402
+from google.protobuf import json_format  # noqa: E402
+
+
+def check(cond, what):
+    if not cond:
+        print("FAIL:", what, file=sys.stderr)
+        sys.exit(1)
+    print("ok:", what)
+
+
+server, scene, token = sys.argv[1], sys.argv[2], sys.argv[3]
+c = Client(server, token=token)
+
+# a field typo is a clear error naming the field, raised before any call
+try:
+    load_scene(scene, set={"process.presure_pa": 1e4})
+    check(False, "typo in a field raises")
+except json_format.ParseError as e:
+    check("presure_pa" in str(e), f"typo in a field raises naming it ({e})")
+
+job = c.submit(scene, set={"stop.end_time_s": 0.3, "particles.seed": 11}, name="py round trip")
+check(len(job) > 0, "submit returns an id")
+j = c.job(job)
+check(j["display_name"] == "py round trip", "the name is stored")
+check(int(j["scene"]["particles"]["seed"]) == 11, "the --set override reached the daemon")
+
+watched = list(c.watch(job))
+seqs = [int(s["seq"]) for s in watched]
+check(len(watched) >= 10, f"watch streamed {len(watched)} samples")
+check(seqs == list(range(1, len(seqs) + 1)), "watched seq runs 1, 2, 3, ... without gaps")
+final = c.wait(job)
+check(final["state"] == "SUCCEEDED", "the job SUCCEEDED")
+
+stored = c.samples(job)
+check(stored == watched, "stored samples equal the watched ones")
+check(abs(float(stored[-1]["t_s"]) - 0.3) < 1e-6, "the last sample is at end_time")
+res = c.result(job)
+check(res.get("stop_reason") == "end_time", f"result stop_reason {res.get('stop_reason')}")
+parts = c.particles(job)
+check(len(parts) == 150, f"{len(parts)} final particles")
+check(all("z_m" in p for p in parts), "particle rows carry positions")
+check(any(x["id"] == job for x in c.list()), "list shows the job")
+
+# cancel a long job; wait raises JobFailed with the state
+long_job = c.submit(scene, set={"stop.end_time_s": 50.0}, name="to cancel")
+other = Client(server, token="tok-bob-0123456789ab")
+try:
+    other.cancel(long_job)
+    check(False, "another user cannot cancel the job")
+except grpc.RpcError as e:
+    check(e.code() == grpc.StatusCode.PERMISSION_DENIED, f"another user's cancel: {e.code()}")
+c.cancel(long_job)
+try:
+    c.wait(long_job)
+    check(False, "wait on a cancelled job raises")
+except JobFailed as e:
+    check(e.job["state"] == "CANCELLED", "wait raises JobFailed with state CANCELLED")
+
+try:
+    Client(server, token="").job(job)
+    check(False, "no token is refused")
+except grpc.RpcError as e:
+    check(e.code() == grpc.StatusCode.UNAUTHENTICATED, f"no token: {e.code()}")
+print("python client round trip: all checks passed")
