@@ -33,5 +33,15 @@ add_subdirectory(client)
 add_subdirectory(bench)
 add_subdirectory(tools)
 
+# cmake --install BUILD [--prefix P]: the three programs, bash completion, example scenes
+include(GNUInstallDirs)
+install(TARGETS magfilt magfiltd magfilt-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES deploy/magfilt.bash-completion
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME magfilt)
+install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/magfilt/scenes
+        FILES_MATCHING PATTERN "*.json")
+install(FILES deploy/magfiltd.service deploy/magfiltd.toml
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/magfilt/deploy)
+
 enable_testing()
 add_subdirectory(tests)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # quickstart.sh: install packages, build into build/ (MAGFILT_BUILD_DIR overrides), start
-# a local magfiltd if none answers, submit scenes/quickstart.json, stream its progress and
-# print the result.
+# its own magfiltd on 127.0.0.1:50151 with its own database (MAGFILT_SERVER overrides the
+# address) unless that one already answers, submit scenes/quickstart.json, stream its
+# progress, print the result and how to stop the daemon.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source deploy/common.sh
@@ -10,17 +11,21 @@ install_packages
 BUILD=${MAGFILT_BUILD_DIR:-build}
 configure_and_build "$BUILD"
 
-SERVER=${MAGFILT_SERVER:-127.0.0.1:50051}
+# its own port and database, so it never submits to (or mixes data with) another daemon
+SERVER=${MAGFILT_SERVER:-127.0.0.1:50151}
 DATA_DIR=${XDG_DATA_HOME:-$HOME/.local/share}/magfilt
-LOG=$DATA_DIR/magfiltd.log
+DB=$DATA_DIR/quickstart.db
+LOG=$DATA_DIR/quickstart-magfiltd.log
+PIDFILE=$DATA_DIR/quickstart-magfiltd.pid
 MF=("$BUILD"/bin/magfilt --server "$SERVER")
 
 if "${MF[@]}" --timeout 2 list >/dev/null 2>&1; then
-  echo "== magfiltd: already answering on $SERVER"
+  echo "== magfiltd: already answering on $SERVER (pid $(cat "$PIDFILE" 2>/dev/null || echo unknown))"
 else
   mkdir -p "$DATA_DIR"
-  echo "== magfiltd: starting on $SERVER (database $DATA_DIR/magfilt.db, log $LOG)"
-  nohup "$BUILD"/bin/magfiltd --listen "$SERVER" >>"$LOG" 2>&1 </dev/null &
+  echo "== magfiltd: starting on $SERVER (database $DB, log $LOG)"
+  nohup "$BUILD"/bin/magfiltd --listen "$SERVER" --db "$DB" >>"$LOG" 2>&1 </dev/null &
+  echo $! >"$PIDFILE"
   for _ in $(seq 1 50); do
     "${MF[@]}" --timeout 1 list >/dev/null 2>&1 && break
     sleep 0.2
@@ -35,4 +40,7 @@ id=$("${MF[@]}" submit scenes/quickstart.json --name quickstart --watch) || rc=$
 echo
 echo "== result of job $id"
 "${MF[@]}" show "$id"
+echo
+echo "== the daemon keeps running: $BUILD/bin/magfilt --server $SERVER list"
+echo "   stop it with: kill \$(cat $PIDFILE)   (its jobs and results stay in $DB)"
 exit "$rc"

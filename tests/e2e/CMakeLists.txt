@@ -25,3 +25,9 @@ add_test(NAME e2e.python_client
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_client.sh $<TARGET_FILE_DIR:magfiltd>
                  ${E2E_SCENE} ${PROJECT_SOURCE_DIR})
 set_tests_properties(e2e.python_client PROPERTIES TIMEOUT 120)
+
+# cmake --install: programs on PATH, bash completion, scenes.
+add_test(NAME e2e.install_check
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_check.sh $<TARGET_FILE_DIR:magfiltd>
+                 ${E2E_SCENE} ${CMAKE_BINARY_DIR})
+set_tests_properties(e2e.install_check PROPERTIES TIMEOUT 120)
