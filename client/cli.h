@@ -18,6 +18,8 @@ constexpr int kExitOk = 0;
 constexpr int kExitError = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitNotFound = 3;
+constexpr int kExitJobFailed = 4;    // the job watched ended FAILED or CANCELLED
+constexpr int kExitUnreachable = 5;  // no daemon answered (UNAVAILABLE, or no answer in time)
 
 // exit code for a failed RPC.
 int exit_code_for(grpc::StatusCode code);

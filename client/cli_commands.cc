@@ -18,6 +18,9 @@ int exit_code_for(grpc::StatusCode code) {
       return kExitBadInput;
     case grpc::StatusCode::NOT_FOUND:
       return kExitNotFound;
+    case grpc::StatusCode::UNAVAILABLE:
+    case grpc::StatusCode::DEADLINE_EXCEEDED:
+      return kExitUnreachable;
     default:
       return kExitError;
   }

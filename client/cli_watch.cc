@@ -57,7 +57,7 @@ int watch(const Context& ctx, const std::string& id, std::ostream& out) {
       }
     }
     auto st = reader->Finish();
-    if (done) return final_job.state() == v1::SUCCEEDED ? kExitOk : kExitError;
+    if (done) return final_job.state() == v1::SUCCEEDED ? kExitOk : kExitJobFailed;
     if (st.ok()) {
       std::cerr << "magfilt: watch: stream ended before the job finished\n";
       return kExitError;

@@ -62,8 +62,15 @@ grep -q -- "--out /proc/magfilt-forbidden/run: cannot write there" "$WORK/err.tx
 expect_rc 0 "$BIN/magfilt-sim" "$SCENE" --explain
 [[ -s "$WORK/out.txt" && -z $(tail -c1 "$WORK/out.txt") ]] || fail "--explain output does not end with a newline"
 
-# nobody listening: 1, and every call has a deadline.
+# a job that ends CANCELLED (or FAILED): watch and submit --watch exit 4
+long=$(mf submit "$SCENE" --set stop.end_time_s=100)
+expect_rc 0 mf cancel "$long"
+expect_rc 4 mf watch "$long"
+grep -q "CANCELLED" "$WORK/err.txt" || fail "watch of a cancelled job: $(cat "$WORK/err.txt")"
+expect_rc 4 mf submit "$SCENE" --watch --set numerics.dt_s=1e-3 --set numerics.allow_unstable=true
+
+# nobody listening: 5, and every call has a deadline.
 kill -TERM "$DAEMON_PID"
 wait "$DAEMON_PID" || fail "magfiltd did not exit 0 on SIGTERM"
-expect_rc 1 "$BIN/magfilt" --server "$SERVER" --timeout 2 show 0123456789abcdef
+expect_rc 5 "$BIN/magfilt" --server "$SERVER" --timeout 2 show 0123456789abcdef
 echo "ok: exit codes"

@@ -16,7 +16,8 @@ TEST(CliExitCodes, MapStatusCodes) {
   EXPECT_EQ(cli::exit_code_for(grpc::StatusCode::INVALID_ARGUMENT), 2);
   EXPECT_EQ(cli::exit_code_for(grpc::StatusCode::NOT_FOUND), 3);
   EXPECT_EQ(cli::exit_code_for(grpc::StatusCode::FAILED_PRECONDITION), 1);
-  EXPECT_EQ(cli::exit_code_for(grpc::StatusCode::UNAVAILABLE), 1);
+  EXPECT_EQ(cli::exit_code_for(grpc::StatusCode::UNAVAILABLE), 5);
+  EXPECT_EQ(cli::exit_code_for(grpc::StatusCode::DEADLINE_EXCEEDED), 5);
 }
 
 class CliTest : public ::testing::Test {
@@ -106,12 +107,12 @@ TEST_F(CliTest, BadInputIsTwoUnknownIsThreeOtherIsOne) {
   EXPECT_NE(err.find("particles.diameter_m: must be"), std::string::npos) << err;
   EXPECT_NE(err.find("diameterm"), std::string::npos) << err;
 
-  // nobody listening: exit 1 with one readable line.
+  // nobody listening: exit 5 with one readable line.
   cli::Context dead = ctx_;
   daemon_->shutdown();
   dead.timeout_s = 2;
   testing::internal::CaptureStderr();
-  EXPECT_EQ(cli::show(dead, "0123456789abcdef", false), 1);
+  EXPECT_EQ(cli::show(dead, "0123456789abcdef", false), 5);
   err = testing::internal::GetCapturedStderr();
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
 }
