@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "core/model/compile.h"
+#include "core/step/checkpoint.h"
 #include "core/format.h"
 #include "core/step/integrate.h"
 #include "core/step/parallel.h"
@@ -125,11 +126,11 @@ RunOutcome run_impl(const v1::Scene& scene, RunSink& sink, const Model* compiled
   const int threads = job_threads(m.threads, opts);
   if (threads > 1) pool_storage.emplace(threads);
   ThreadPool* pool = pool_storage ? &*pool_storage : nullptr;
-  initialize(m, s, pool);
 
   const double v_limit = 100 * impact_speed(m);
   int64_t seq = 0;
   double next_sample = 0;
+  double wall_before = 0;  // wall time of the attempts before a resume [s]
   ResultBuilder results(m);
   auto sample = [&] {
     const v1::Sample x = take_sample(m, s, ++seq);
@@ -137,7 +138,39 @@ RunOutcome run_impl(const v1::Scene& scene, RunSink& sink, const Model* compiled
     sink.on_sample(x);
     next_sample = s.t + m.sample_interval;
   };
-  sample();
+  // resume: the checkpoint replaces initialize() and the first sample (checkpoint.h)
+  bool resumed = false;
+  if (!opts.resume.empty()) {
+    try {
+      RunProgress p;
+      restore_checkpoint(m, opts.resume, s, &p);
+      seq = p.seq;
+      next_sample = p.next_sample;
+      wall_before = p.wall_s;
+      results.restore(std::move(p.sample_t), std::move(p.sample_v), std::move(p.sample_p));
+      resumed = true;
+      out.start_step = s.step;
+      sink.on_resumed({s.step, s.t, seq});
+    } catch (const CheckpointError& e) {
+      s = make_state(m);
+      sink.on_resume_rejected(e.what());
+    }
+  }
+  if (!resumed) {
+    initialize(m, s, pool);
+    sample();
+  }
+  auto wall_now = [&] {
+    return wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t_wall0).count();
+  };
+  auto checkpoint = [&] {
+    RunProgress p;
+    p.seq = seq;
+    p.next_sample = next_sample;
+    p.wall_s = wall_now();
+    results.columns(p.sample_t, p.sample_v, p.sample_p);
+    sink.on_checkpoint(save_checkpoint(m, s, p), {s.step, s.t, seq});
+  };
 
   std::string stop;
   for (;;) {
@@ -164,6 +197,8 @@ RunOutcome run_impl(const v1::Scene& scene, RunSink& sink, const Model* compiled
     if (m.stop_surface_meets_cake && s.flow.surface_met_cake) { analysis_stage(m, s); stop = "surface_meets_cake"; break; }
     if (m.stop_min_rate_fraction > 0 && s.flow.u0 > 0 &&
         s.flow.u < m.stop_min_rate_fraction * s.flow.u0) { stop = "min_rate"; break; }
+    // a checkpoint between two steps: the state goes on from here exactly as it would
+    if (sink.checkpoint_due()) checkpoint();
     // polled every step (an atomic load in the daemon's sink), so a cancel reaches even
     // a large scene whose steps take long within one step
     if (sink.cancel_requested()) {
@@ -177,7 +212,7 @@ RunOutcome run_impl(const v1::Scene& scene, RunSink& sink, const Model* compiled
     if (seq == 0 || s.t > next_sample - m.sample_interval + 1e-3 * m.dt) sample();
     out.status = RunOutcome::Status::kSucceeded;
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_wall0).count();
+  const double wall = wall_now();
   out.result = results.finish(s, stop, wall);
   out.particles.reserve(m.n);
   for (int i = 0; i < m.n; ++i) {

@@ -4,12 +4,21 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "magfilt/v1/job.pb.h"
 #include "magfilt/v1/scene.pb.h"
 
 namespace magfilt {
+
+// where a checkpoint (core/step/checkpoint.h) was taken: after step `step` at time t_s [s],
+// after sample `seq`.
+struct CheckpointMark {
+  int64_t step = 0;
+  double t_s = 0;
+  int64_t seq = 0;
+};
 
 // receives progress while a job runs; called on the worker thread that runs the job.
 class RunSink {
@@ -20,6 +29,18 @@ class RunSink {
   // polled between steps (at least every few milliseconds of wall time); true stops the
   // run with status kCancelled.
   virtual bool cancel_requested() const { return false; }
+  // polled after every step the run goes on from (before cancel_requested); true: the
+  // run takes a checkpoint of its whole state at once and hands it to on_checkpoint. A
+  // run resumed from it (RunOptions::resume) goes on bit-identically.
+  virtual bool checkpoint_due() { return false; }
+  virtual void on_checkpoint(std::string&& bytes, const CheckpointMark& mark) {
+    (void)bytes, (void)mark;
+  }
+  // the run restored RunOptions::resume and goes on from `mark` (samples seq > mark.seq
+  // follow); or it could not (why: the format, the model or the checksum differ) and
+  // starts from t = 0 instead, sending every sample again from seq 1.
+  virtual void on_resumed(const CheckpointMark& mark) { (void)mark; }
+  virtual void on_resume_rejected(const std::string& why) { (void)why; }
 };
 
 struct RunOutcome {
@@ -33,6 +54,9 @@ struct RunOutcome {
   v1::Result result;
   // the final state of every particle (particles.csv), in id order.
   std::vector<v1::Particle> particles;
+  // the step the run started from: a resumed checkpoint's, else 0 (steps computed by
+  // this call: result.steps() - start_step).
+  int64_t start_step = 0;
 };
 
 // how the caller shares the machine: `jobs` runs at once (the daemon's workers; 1 for
@@ -40,6 +64,8 @@ struct RunOutcome {
 struct RunOptions {
   int jobs = 1;
   int cores = 0;
+  // a checkpoint of this scene (RunSink::on_checkpoint) to go on from; empty: t = 0.
+  std::string_view resume;
 };
 
 // the threads one job runs on: numerics.threads (0 means 1), at most the job's share of

@@ -11,6 +11,7 @@ files=(
   server/record_columns.cc server/record_columns.h
   client/cli_table.cc core/format.h core/model/scene_spec.cc core/model/scene_spec.h tools/scene_docs.cc
   tests/core/compile_test.cc tests/core/validation_test.cc
+  core/step/checkpoint.cc core/step/checkpoint.h tests/core/checkpoint_test.cc
 )
 command -v clang-format >/dev/null || { echo "format_check: clang-format not installed" >&2; exit 1; }
 bad=0

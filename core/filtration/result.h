@@ -17,6 +17,13 @@ class ResultBuilder {
   explicit ResultBuilder(const Model& m) : m_(m) {}
   void add_sample(const v1::Sample& s);
   v1::Result finish(const State& s, const std::string& stop_reason, double wall_time_s);
+  // the sample columns, for a checkpoint and its restore (core/step/checkpoint.h)
+  void columns(std::vector<double>& t, std::vector<double>& v, std::vector<double>& p) const {
+    t = t_, v = v_, p = p_;
+  }
+  void restore(std::vector<double> t, std::vector<double> v, std::vector<double> p) {
+    t_ = std::move(t), v_ = std::move(v), p_ = std::move(p);
+  }
 
  private:
   const Model& m_;
