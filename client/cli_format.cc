@@ -66,6 +66,17 @@ std::string job_summary(const v1::Job& job) {
   line("code version: ", job.code_version());
   if (!job.error().empty()) line("error:        ", job.error());
   if (job.latest().seq() > 0) line("latest:       ", sample_line(job.latest()));
+  if (job.attempts() > 1 || job.resumes() > 0)
+    line("runs:         ", std::to_string(job.attempts()) + " (" + std::to_string(job.resumes()) +
+                               " resumed from a checkpoint, " + std::to_string(job.steps_saved()) +
+                               " steps not computed again)");
+  if (job.resumes() > 0)
+    line("resumed:      ", fmt("from t = %.6g s", job.resumed_from_t_s()) + ", step " +
+                               std::to_string(job.resumed_from_step()));
+  if (job.checkpoint_bytes() > 0)
+    line("checkpoint:   ", fmt("t = %.6g s", job.checkpoint_t_s()) + ", step " +
+                               std::to_string(job.checkpoint_step()) + " (" +
+                               std::to_string(job.checkpoint_bytes()) + " bytes)");
   if (!job.has_result()) return o;
   const auto& r = job.result();
   o += "result:\n";

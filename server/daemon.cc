@@ -3,6 +3,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -51,12 +52,20 @@ Daemon::Daemon(DaemonOptions opts) {
   }
   // only the lock holder may re-queue the jobs a dead daemon left RUNNING
   if (opts.db_path != ":memory:") lock_ = std::make_unique<DbLock>(opts.db_path);
-  store_ = std::make_unique<JobStore>(opts.db_path, std::max(1, opts.store_threads));
+  store_ = std::make_unique<JobStore>(opts.db_path, std::max(1, opts.store_threads),
+                                      opts.max_attempts);
   if (opts.db_max_bytes > 0) store_->set_max_bytes(opts.db_max_bytes);
+  const auto& crashed = store_->crashed_on_open();
   for (const auto& id : store_->recovered_on_open()) {
-    spdlog::warn("job {}: was RUNNING when the last daemon stopped; re-queued", id);
+    if (std::find(crashed.begin(), crashed.end(), id) != crashed.end()) {
+      spdlog::error("job {}: was RUNNING when the last daemon stopped, the {}th time in a row "
+                    "without a new checkpoint; FAILED (crashed the daemon {} times)",
+                    id, opts.max_attempts, opts.max_attempts);
+    } else {
+      spdlog::warn("job {}: was RUNNING when the last daemon stopped; re-queued", id);
+    }
   }
-  runner_ = std::make_unique<JobRunner>(*store_, hub_, workers, opts.run);
+  runner_ = std::make_unique<JobRunner>(*store_, hub_, workers, opts.run, opts.checkpoint_every_s);
   for (const auto& id : store_->queued_ids()) runner_->enqueue(id);
   // bounded queues: a flood of calls gets RESOURCE_EXHAUSTED instead of growing memory.
   submit_exec_ = std::make_unique<Executor>("submit", std::max(1, opts.submit_threads), 256);
@@ -123,8 +132,8 @@ Daemon::Daemon(DaemonOptions opts) {
   if (auto* health = server_->GetHealthCheckService())
     health->SetServingStatus(v1::JobService::service_full_name(), true);
   runner_->start();
-  spdlog::info("magfiltd {} listening on port {} (db {}, {} workers)", build_version(), port_,
-               opts.db_path, workers);
+  spdlog::info("magfiltd {} listening on port {} (db {}, {} workers, checkpoints every {} s)",
+               build_version(), port_, opts.db_path, workers, opts.checkpoint_every_s);
 }
 
 Daemon::~Daemon() { shutdown(); }

@@ -43,6 +43,12 @@ struct DaemonOptions {
   // cap on the database size [bytes] (SQLite max_page_count; 0: none): a write that
   // would grow it beyond fails like a full disk, and only the job writing fails.
   int64_t db_max_bytes = 0;
+  // wall time between checkpoints of a running job [s] (0: only at shutdown); a job
+  // interrupted by a stop or a crash goes on from its last checkpoint.
+  double checkpoint_every_s = JobRunner::kDefaultCheckpointEveryS;
+  // a job whose runs ended this many times in a row with the daemon dead before it wrote
+  // a new checkpoint FAILS ("crashed the daemon N times") instead of running again.
+  int max_attempts = JobStore::kDefaultMaxAttempts;
   // empty: the core (run_scene with the model compiled at submission); tests replace it.
   RunFn run;
 };

@@ -12,13 +12,22 @@
 namespace magfilt {
 namespace {
 
-// writes samples to the store in batches and hands each one to watchers at once.
+// writes samples to the store in batches and hands each one to watchers at once; writes
+// a checkpoint every checkpoint_every_s of wall time and at shutdown, with the samples
+// taken before it in the same transaction.
 class StoreSink : public RunSink {
  public:
   using Clock = std::chrono::steady_clock;
   StoreSink(JobStore& store, std::shared_ptr<JobChannel> ch, const std::atomic<bool>& cancel,
-            const std::atomic<bool>& shutdown)
-      : store_(store), ch_(std::move(ch)), cancel_(cancel), shutdown_(shutdown) {}
+            const std::atomic<bool>& shutdown, double checkpoint_every_s)
+      : store_(store),
+        ch_(std::move(ch)),
+        cancel_(cancel),
+        shutdown_(shutdown),
+        every_(checkpoint_every_s > 0 ? std::chrono::duration_cast<Clock::duration>(
+                                            std::chrono::duration<double>(checkpoint_every_s))
+                                      : Clock::duration::zero()),
+        next_checkpoint_(Clock::now() + every_) {}
 
   void on_sample(const v1::Sample& sample) override {
     // seq is ours to assign: 1, 2, 3, ... without gaps whatever the core sends.
@@ -34,6 +43,45 @@ class StoreSink : public RunSink {
   }
 
   bool cancel_requested() const override { return cancel_.load() || shutdown_.load(); }
+
+  // polled after every step: one clock read (tens of ns against a step of microseconds)
+  bool checkpoint_due() override {
+    if (cancel_.load()) return false;
+    if (shutdown_.load()) return !shutdown_checkpoint_;
+    return every_ != Clock::duration::zero() && Clock::now() >= next_checkpoint_;
+  }
+
+  void on_checkpoint(std::string&& bytes, const CheckpointMark& mark) override {
+    // the core's seq and ours agree (both count samples from 1)
+    const auto t0 = Clock::now();
+    store_.save_checkpoint(ch_->id(), pending_, {std::move(bytes), mark.step, mark.t_s, mark.seq});
+    if (!pending_.empty()) ch_->mark_committed(pending_.back().seq());
+    pending_.clear();
+    last_flush_ = Clock::now();
+    next_checkpoint_ = last_flush_ + every_;
+    ++checkpoints_;
+    if (shutdown_.load()) {
+      shutdown_checkpoint_ = true;
+      spdlog::info("job {}: checkpoint at step {} (t = {:.6g} s) before shutdown, {:.3f} s", ch_->id(),
+                   mark.step, mark.t_s, std::chrono::duration<double>(last_flush_ - t0).count());
+    } else {
+      spdlog::debug("job {}: checkpoint at step {} (t = {:.6g} s)", ch_->id(), mark.step, mark.t_s);
+    }
+  }
+
+  void on_resumed(const CheckpointMark& mark) override {
+    seq_ = mark.seq;
+    ch_->mark_committed(mark.seq);
+    store_.mark_resumed(ch_->id(), mark.step, mark.t_s);
+    spdlog::info("job {}: resumed from its checkpoint at step {} (t = {:.6g} s, sample {})",
+                 ch_->id(), mark.step, mark.t_s, mark.seq);
+  }
+
+  void on_resume_rejected(const std::string& why) override {
+    spdlog::warn("job {}: checkpoint not usable ({}); running from t = 0", ch_->id(), why);
+    store_.drop_checkpoint(ch_->id());
+    seq_ = 0;
+  }
 
   void flush() {
     if (!pending_.empty()) {
@@ -54,6 +102,10 @@ class StoreSink : public RunSink {
   std::vector<v1::Sample> pending_;
   int64_t seq_ = 0;
   Clock::time_point last_flush_ = Clock::now();
+  const Clock::duration every_;
+  Clock::time_point next_checkpoint_;
+  bool shutdown_checkpoint_ = false;
+  int checkpoints_ = 0;
 };
 
 v1::JobState state_of(RunOutcome::Status s) {
@@ -70,8 +122,13 @@ v1::JobState state_of(RunOutcome::Status s) {
 
 }  // namespace
 
-JobRunner::JobRunner(JobStore& store, JobHub& hub, int workers, RunFn run)
-    : store_(store), hub_(hub), workers_(std::max(1, workers)), run_(std::move(run)) {}
+JobRunner::JobRunner(JobStore& store, JobHub& hub, int workers, RunFn run,
+                     double checkpoint_every_s)
+    : store_(store),
+      hub_(hub),
+      workers_(std::max(1, workers)),
+      run_(std::move(run)),
+      checkpoint_every_s_(checkpoint_every_s) {}
 
 JobRunner::~JobRunner() { shutdown(); }
 
@@ -212,16 +269,19 @@ void JobRunner::run_job(const std::string& id, const std::shared_ptr<Control>& c
                job->scene().stop().end_time_s());
   ch->publish_job(*job, false);
 
-  StoreSink sink(store_, ch, ctl->cancel, ctl->shutdown);
+  StoreSink sink(store_, ch, ctl->cancel, ctl->shutdown, checkpoint_every_s_);
   RunOutcome out;
   try {
+    // an earlier run's checkpoint: the core goes on from it (samples beyond it were dropped)
+    const std::optional<JobStore::Checkpoint> ck = run_ ? std::nullopt : store_.checkpoint(id);
+    // jobs x threads within the cores: each job gets at most cores / workers threads
+    RunOptions opts{workers_, 0, ck ? std::string_view(ck->bytes) : std::string_view()};
     if (run_) {
       out = run_(job->scene(), sink);
     } else if (model) {
-      // jobs x threads within the cores: each job gets at most cores / workers threads
-      out = run_compiled(job->scene(), *model, sink, RunOptions{workers_, 0});
+      out = run_compiled(job->scene(), *model, sink, opts);
     } else {
-      out = run_scene(job->scene(), sink, RunOptions{workers_, 0});
+      out = run_scene(job->scene(), sink, opts);
     }
   } catch (const db::DbError& e) {
     // the sink could not store samples (disk full, database read-only): this job fails,
@@ -284,8 +344,9 @@ void JobRunner::run_job(const std::string& id, const std::shared_ptr<Control>& c
   if (state == v1::FAILED) {
     spdlog::warn("job {}: FAILED after {} samples: {}", id, sink.samples(), out.error);
   } else {
-    spdlog::info("job {}: {} after {} samples ({} s simulated)", id, v1::JobState_Name(state),
-                 sink.samples(), out.result.t_end_s());
+    spdlog::info("job {}: {} after {} samples ({} s simulated; this run computed steps {} to {})",
+                 id, v1::JobState_Name(state), sink.samples(), out.result.t_end_s(),
+                 out.start_step, out.result.steps());
   }
   publish_final(id, unsaved);
 }

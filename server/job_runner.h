@@ -29,7 +29,11 @@ using RunFn = std::function<RunOutcome(const v1::Scene&, RunSink&)>;
 
 class JobRunner {
  public:
-  JobRunner(JobStore& store, JobHub& hub, int workers, RunFn run);
+  // checkpoint_every_s: wall time between checkpoints of a running job (0: only at
+  // shutdown); a job re-queued by a restart goes on from its last one.
+  JobRunner(JobStore& store, JobHub& hub, int workers, RunFn run,
+            double checkpoint_every_s = kDefaultCheckpointEveryS);
+  static constexpr double kDefaultCheckpointEveryS = 60;
   ~JobRunner();
 
   void start();
@@ -46,7 +50,7 @@ class JobRunner {
   // RunSink::cancel_requested between steps).
   CancelResult cancel(const std::string& id);
 
-  // stops the workers: running jobs are interrupted and go back to QUEUED.
+  // stops the workers: running jobs write a checkpoint, stop and go back to QUEUED.
   void shutdown();
 
   // sample batching of the store sink.
@@ -67,6 +71,7 @@ class JobRunner {
   JobHub& hub_;
   int workers_;
   RunFn run_;
+  double checkpoint_every_s_;
 
   std::mutex mu_;
   std::condition_variable cv_;

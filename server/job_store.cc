@@ -18,7 +18,15 @@ using google::protobuf::util::TimeUtil;
 
 constexpr const char* kJobCols =
     "n, id, display_name, state, scene_json, scene_hash, create_us, start_us, end_us, error, "
-    "code_version, owner";
+    "code_version, owner, attempts, resumes, resumed_t_s, resumed_step, steps_saved, "
+    "(SELECT t_s FROM checkpoints c WHERE c.job_id = jobs.id), "
+    "(SELECT step FROM checkpoints c WHERE c.job_id = jobs.id), "
+    "(SELECT length(state) FROM checkpoints c WHERE c.job_id = jobs.id)";
+
+// samples of job ?1 beyond its checkpoint (all of them without one)
+constexpr const char* kDeleteBeyondCheckpoint =
+    "DELETE FROM samples WHERE job_id = ?1 AND seq > "
+    "COALESCE((SELECT seq FROM checkpoints WHERE job_id = ?1), 0)";
 
 google::protobuf::Timestamp ts(int64_t us) { return TimeUtil::MicrosecondsToTimestamp(us); }
 
@@ -46,7 +54,8 @@ int64_t now_us() {
       .count();
 }
 
-JobStore::JobStore(const std::string& path, int readers) : db_(path) {
+JobStore::JobStore(const std::string& path, int readers, int max_attempts)
+    : db_(path), max_attempts_(std::max(1, max_attempts)) {
   db_.exec("PRAGMA busy_timeout = 5000");
   db_.exec("PRAGMA journal_mode = WAL");
   db_.exec("PRAGMA synchronous = NORMAL");
@@ -137,12 +146,39 @@ void JobStore::recover_interrupted() {
   auto& cancel = db_.prepare(
       "UPDATE jobs SET state = ?1, end_us = ?2 WHERE state = ?3 AND cancel_requested = 1");
   cancel.bind(1, int64_t(v1::CANCELLED)).bind(2, now_us()).bind(3, int64_t(v1::RUNNING)).run();
-  auto& del = db_.prepare(
-      "DELETE FROM samples WHERE job_id IN (SELECT id FROM jobs WHERE state = ?1)");
-  del.bind(1, int64_t(v1::RUNNING)).run();
+  // a job that crashed max_attempts runs in a row without writing a checkpoint (its
+  // own fault, most likely) fails instead of taking the next daemon down too.
+  auto& crashed = db_.prepare("SELECT id FROM jobs WHERE state = ?1 AND attempts - progress_attempt >= ?2 ORDER BY n");
+  crashed.bind(1, int64_t(v1::RUNNING)).bind(2, int64_t(max_attempts_));
+  while (crashed.step()) crashed_.push_back(crashed.col_text(0));
+  crashed.reset();
+  for (const auto& id : crashed_) {
+    db_.prepare("UPDATE jobs SET state = ?1, end_us = ?2, error = ?3 WHERE id = ?4")
+        .bind(1, int64_t(v1::FAILED))
+        .bind(2, now_us())
+        .bind(3, "crashed the daemon " + std::to_string(max_attempts_) + " times (" +
+                     std::to_string(max_attempts_) +
+                     " runs in a row ended with the daemon dead before a new checkpoint; "
+                     "magfiltd --max-attempts)")
+        .bind(4, id)
+        .run();
+    db_.prepare("DELETE FROM checkpoints WHERE job_id = ?1").bind(1, id).run();
+  }
+  // the rest goes on from its checkpoint: samples beyond it are computed again
+  auto& running = db_.prepare("SELECT id FROM jobs WHERE state = ?1");
+  running.bind(1, int64_t(v1::RUNNING));
+  std::vector<std::string> ids;
+  while (running.step()) ids.push_back(running.col_text(0));
+  running.reset();
+  for (const auto& id : ids) db_.prepare(kDeleteBeyondCheckpoint).bind(1, id).run();
   auto& requeue =
       db_.prepare("UPDATE jobs SET state = ?1, start_us = NULL WHERE state = ?2");
   requeue.bind(1, int64_t(v1::QUEUED)).bind(2, int64_t(v1::RUNNING)).run();
+  // checkpoints of jobs that are final now (a cancel that won) are of no use
+  db_.prepare("DELETE FROM checkpoints WHERE job_id IN (SELECT id FROM jobs WHERE state NOT IN (?1, ?2))")
+      .bind(1, int64_t(v1::QUEUED))
+      .bind(2, int64_t(v1::RUNNING))
+      .run();
   tx.commit();
 }
 
@@ -214,6 +250,16 @@ v1::Job JobStore::job_from_row(db::Stmt& st, const GetOptions& opts) {
   job.set_error(st.col_text(9));
   job.set_code_version(st.col_text(10));
   job.set_owner(st.col_text(11));
+  job.set_attempts(int32_t(st.col_int(12)));
+  job.set_resumes(int32_t(st.col_int(13)));
+  job.set_resumed_from_t_s(st.col_double(14));
+  job.set_resumed_from_step(st.col_int(15));
+  job.set_steps_saved(st.col_int(16));
+  if (!st.col_null(17)) {
+    job.set_checkpoint_t_s(st.col_double(17));
+    job.set_checkpoint_step(st.col_int(18));
+    job.set_checkpoint_bytes(st.col_int(19));
+  }
   return job;
 }
 
@@ -298,7 +344,7 @@ bool JobStore::mark_running(const std::string& id, int64_t start_us) {
   st.bind(5, std::string(build_version()));
   st.run();
   bool ok = db_.changes() == 1;
-  if (ok) db_.prepare("DELETE FROM samples WHERE job_id = ?1").bind(1, id).run();
+  if (ok) db_.prepare(kDeleteBeyondCheckpoint).bind(1, id).run();
   tx.commit();
   return ok;
 }
@@ -310,6 +356,7 @@ bool JobStore::cancel_if_queued(const std::string& id, int64_t end_us) {
   st.bind(1, int64_t(v1::CANCELLED)).bind(2, end_us).bind(3, id).bind(4, int64_t(v1::QUEUED));
   st.run();
   bool ok = db_.changes() == 1;
+  if (ok) db_.prepare("DELETE FROM checkpoints WHERE job_id = ?1").bind(1, id).run();
   tx.commit();
   return ok;
 }
@@ -332,7 +379,11 @@ bool JobStore::requeue(const std::string& id) {
       "AND cancel_requested = 0");
   st.bind(1, int64_t(v1::QUEUED)).bind(2, id).bind(3, int64_t(v1::RUNNING)).run();
   bool ok = db_.changes() == 1;
-  if (ok) db_.prepare("DELETE FROM samples WHERE job_id = ?1").bind(1, id).run();
+  if (ok) {
+    // a graceful stop is no crash
+    db_.prepare("UPDATE jobs SET progress_attempt = attempts WHERE id = ?1").bind(1, id).run();
+    db_.prepare(kDeleteBeyondCheckpoint).bind(1, id).run();
+  }
   tx.commit();
   return ok;
 }
@@ -344,6 +395,8 @@ void JobStore::finish_job(const std::string& id, v1::JobState state, const std::
   db::Tx tx(db_);
   auto& st = db_.prepare("UPDATE jobs SET state = ?1, end_us = ?2, error = ?3 WHERE id = ?4");
   st.bind(1, int64_t(state)).bind(2, end_us).bind(3, error).bind(4, id).run();
+  // a final job goes on from nothing
+  db_.prepare("DELETE FROM checkpoints WHERE job_id = ?1").bind(1, id).run();
   if (result) {
     db_.prepare("INSERT OR REPLACE INTO results (job_id, result_json) VALUES (?1, ?2)")
         .bind(1, id)
@@ -375,6 +428,65 @@ void JobStore::append_samples(const std::string& id, const std::vector<v1::Sampl
     db::bind_record(st, 2, s);
     st.run();
   }
+  tx.commit();
+}
+
+void JobStore::save_checkpoint(const std::string& id, const std::vector<v1::Sample>& samples,
+                               const Checkpoint& c) {
+  std::lock_guard lk(mu_);
+  db::Tx tx(db_);
+  if (!samples.empty()) {
+    auto& st = db_.prepare("INSERT OR REPLACE INTO samples (job_id, " + sample_cols() +
+                           ") VALUES (?1, " + db::placeholders(*v1::Sample::descriptor(), 2) + ")");
+    for (const auto& s : samples) {
+      st.reset();
+      st.bind(1, id);
+      db::bind_record(st, 2, s);
+      st.run();
+    }
+  }
+  db_.prepare(
+         "INSERT OR REPLACE INTO checkpoints (job_id, step, t_s, seq, attempt, write_us, state) "
+         "VALUES (?1, ?2, ?3, ?4, (SELECT attempts FROM jobs WHERE id = ?1), ?5, ?6)")
+      .bind(1, id)
+      .bind(2, c.step)
+      .bind(3, c.t_s)
+      .bind(4, c.seq)
+      .bind(5, now_us())
+      .bind_blob(6, c.bytes)
+      .run();
+  db_.prepare("UPDATE jobs SET progress_attempt = attempts WHERE id = ?1").bind(1, id).run();
+  tx.commit();
+}
+
+std::optional<JobStore::Checkpoint> JobStore::checkpoint(const std::string& id) {
+  auto r = reader();
+  auto& st = r->prepare("SELECT step, t_s, seq, state FROM checkpoints WHERE job_id = ?1");
+  st.bind(1, id);
+  std::optional<Checkpoint> out;
+  if (st.step()) out = Checkpoint{st.col_blob(3), st.col_int(0), st.col_double(1), st.col_int(2)};
+  st.reset();
+  return out;
+}
+
+void JobStore::mark_resumed(const std::string& id, int64_t step, double t_s) {
+  std::lock_guard lk(mu_);
+  db::Tx tx(db_);
+  db_.prepare(
+         "UPDATE jobs SET resumes = resumes + 1, resumed_step = ?2, resumed_t_s = ?3, "
+         "steps_saved = steps_saved + ?2 WHERE id = ?1")
+      .bind(1, id)
+      .bind(2, step)
+      .bind(3, t_s)
+      .run();
+  tx.commit();
+}
+
+void JobStore::drop_checkpoint(const std::string& id) {
+  std::lock_guard lk(mu_);
+  db::Tx tx(db_);
+  db_.prepare("DELETE FROM checkpoints WHERE job_id = ?1").bind(1, id).run();
+  db_.prepare("DELETE FROM samples WHERE job_id = ?1").bind(1, id).run();
   tx.commit();
 }
 

@@ -21,12 +21,15 @@ namespace magfilt {
 
 class JobStore {
  public:
-  static constexpr int kSchemaVersion = 2;
+  static constexpr int kSchemaVersion = 3;
 
   // opens or creates the database, migrates it to kSchemaVersion and re-queues the jobs a
-  // dead daemon left RUNNING (CANCELLED instead when a cancel had been requested).
-  explicit JobStore(const std::string& path, int readers = kDefaultReaders);
+  // dead daemon left RUNNING (CANCELLED instead when a cancel had been requested; FAILED
+  // when the job has now crashed max_attempts runs in a row without a new checkpoint).
+  explicit JobStore(const std::string& path, int readers = kDefaultReaders,
+                    int max_attempts = kDefaultMaxAttempts);
   static constexpr int kDefaultReaders = 4;
+  static constexpr int kDefaultMaxAttempts = 3;
 
   int schema_version();
   // caps the database file (PRAGMA max_page_count): a write beyond fails with
@@ -34,6 +37,8 @@ class JobStore {
   void set_max_bytes(int64_t bytes);
   // ids re-queued (or cancelled) when this store was opened.
   const std::vector<std::string>& recovered_on_open() const { return recovered_; }
+  // of those, the ids that FAILED for crashing the daemon max_attempts times.
+  const std::vector<std::string>& crashed_on_open() const { return crashed_; }
 
   // inserts a new QUEUED job; returns after the commit. job: id, display_name,
   // scene_hash, create_time, code_version; scene_json is the canonical scene.
@@ -64,13 +69,15 @@ class JobStore {
 
   // state transitions; each is conditional on the current state and returns false when
   // the job was not in it (so concurrent cancel/start/delete cannot both win).
-  // QUEUED -> RUNNING; drops samples of an earlier, interrupted attempt.
+  // QUEUED -> RUNNING; drops the samples of an earlier, interrupted attempt beyond its
+  // checkpoint (all of them without one).
   bool mark_running(const std::string& id, int64_t start_us);
   // QUEUED -> CANCELLED.
   bool cancel_if_queued(const std::string& id, int64_t end_us);
   // RUNNING: remember the cancel so that a restart does not re-run the job.
   bool request_cancel(const std::string& id);
-  // RUNNING -> QUEUED (graceful shutdown); samples dropped, the job runs again.
+  // RUNNING -> QUEUED (graceful shutdown); samples beyond the checkpoint dropped, the job
+  // runs again from the checkpoint. Not counted as a crash.
   bool requeue(const std::string& id);
   // RUNNING -> final state with result and particles, in one transaction.
   void finish_job(const std::string& id, v1::JobState state, const std::string& error,
@@ -79,6 +86,24 @@ class JobStore {
 
   // one transaction for the whole batch.
   void append_samples(const std::string& id, const std::vector<v1::Sample>& samples);
+
+  // a checkpoint of a running job (core/checkpoint.h bytes): taken after sample seq, at
+  // step and simulated time t_s [s].
+  struct Checkpoint {
+    std::string bytes;
+    int64_t step = 0;
+    double t_s = 0;
+    int64_t seq = 0;
+  };
+  // appends the samples (seq <= c.seq) and replaces the job's checkpoint in one
+  // transaction: the stored samples always reach at least the checkpoint's seq.
+  void save_checkpoint(const std::string& id, const std::vector<v1::Sample>& samples,
+                       const Checkpoint& c);
+  std::optional<Checkpoint> checkpoint(const std::string& id);
+  // the run went on from its checkpoint: counted (resumes, where, steps saved).
+  void mark_resumed(const std::string& id, int64_t step, double t_s);
+  // the checkpoint could not be used: dropped with every sample (the run restarts at 0).
+  void drop_checkpoint(const std::string& id);
   // samples with seq >= from_seq in seq order, at most limit.
   std::vector<v1::Sample> samples(const std::string& id, int64_t from_seq, int limit);
   int64_t max_seq(const std::string& id);
@@ -128,6 +153,8 @@ class JobStore {
   std::vector<std::unique_ptr<db::Db>> readers_;
   std::vector<bool> reader_busy_;
   std::vector<std::string> recovered_;
+  std::vector<std::string> crashed_;
+  int max_attempts_ = kDefaultMaxAttempts;
 };
 
 // microseconds since the Unix epoch, now.

@@ -48,6 +48,21 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
       ->capture_default_str();
 
+  auto* ckpt = "Checkpoints";
+  app.add_option("--checkpoint-every", opts.checkpoint_every_s,
+                 "wall time between checkpoints of a running job [s] (fractions allowed; 0: "
+                 "only at shutdown); a job interrupted by a stop or a crash goes on from its "
+                 "last checkpoint")
+      ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str()
+      ->group(ckpt);
+  app.add_option("--max-attempts", opts.max_attempts,
+                 "runs in a row that may end with the daemon dead before the job wrote a new "
+                 "checkpoint; then the job FAILS (crashed the daemon N times)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str()
+      ->group(ckpt);
+
   auto* net = "Network and access";
   app.add_option("--listen", opts.listen,
                  "address to serve on, repeatable: HOST:PORT, [IPv6]:PORT or unix:PATH. A "

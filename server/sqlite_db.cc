@@ -24,6 +24,12 @@ Stmt& Stmt::bind(int i, std::string_view v) {
   return *this;
 }
 
+Stmt& Stmt::bind_blob(int i, std::string_view v) {
+  // SQLITE_STATIC: the caller keeps the bytes until the statement has run
+  check(sqlite3_bind_blob64(st_, i, v.data(), sqlite3_uint64(v.size()), SQLITE_STATIC), "bind");
+  return *this;
+}
+
 Stmt& Stmt::bind_null(int i) {
   check(sqlite3_bind_null(st_, i), "bind");
   return *this;
@@ -51,6 +57,11 @@ void Stmt::reset() {
 
 std::string Stmt::col_text(int i) const {
   auto* p = reinterpret_cast<const char*>(sqlite3_column_text(st_, i));
+  return p ? std::string(p, size_t(sqlite3_column_bytes(st_, i))) : std::string();
+}
+
+std::string Stmt::col_blob(int i) const {
+  auto* p = static_cast<const char*>(sqlite3_column_blob(st_, i));
   return p ? std::string(p, size_t(sqlite3_column_bytes(st_, i))) : std::string();
 }
 

@@ -30,6 +30,8 @@ class Stmt {
   Stmt& bind(int i, int64_t v);
   Stmt& bind(int i, double v);
   Stmt& bind(int i, std::string_view v);
+  // bytes as a BLOB, not copied: they must outlive the statement's run().
+  Stmt& bind_blob(int i, std::string_view v);
   Stmt& bind_null(int i);
   // true while there is a row; false when done.
   bool step();
@@ -41,6 +43,7 @@ class Stmt {
   int64_t col_int(int i) const { return sqlite3_column_int64(st_, i); }
   double col_double(int i) const { return sqlite3_column_double(st_, i); }
   std::string col_text(int i) const;
+  std::string col_blob(int i) const;
   bool col_null(int i) const { return sqlite3_column_type(st_, i) == SQLITE_NULL; }
 
  private:

@@ -63,6 +63,26 @@ CREATE TABLE particles (
 ALTER TABLE jobs ADD COLUMN owner TEXT NOT NULL DEFAULT '';
 CREATE INDEX jobs_owner_state ON jobs(owner, state);
 )sql",
+      // 2 -> 3: checkpoints of running jobs (core/checkpoint.h bytes, one row per job,
+      // replaced with the samples up to its seq in one transaction) and resume counts.
+      // progress_attempt: the attempt that last wrote a checkpoint or stopped gracefully
+      // (attempts - progress_attempt = runs that crashed without progress).
+      R"sql(
+CREATE TABLE checkpoints (
+  job_id TEXT PRIMARY KEY REFERENCES jobs(id) ON DELETE CASCADE,
+  step INTEGER NOT NULL,
+  t_s REAL NOT NULL,
+  seq INTEGER NOT NULL,
+  attempt INTEGER NOT NULL,
+  write_us INTEGER NOT NULL,
+  state BLOB NOT NULL
+);
+ALTER TABLE jobs ADD COLUMN progress_attempt INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE jobs ADD COLUMN resumes INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE jobs ADD COLUMN resumed_step INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE jobs ADD COLUMN resumed_t_s REAL NOT NULL DEFAULT 0;
+ALTER TABLE jobs ADD COLUMN steps_saved INTEGER NOT NULL DEFAULT 0;
+)sql",
   };
   return steps;
 }
