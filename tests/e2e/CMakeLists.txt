@@ -8,6 +8,13 @@ foreach(name restart_kill9 cli_exit_codes sim_matches_daemon two_daemons_one_db 
   set_tests_properties(e2e.${name} PROPERTIES TIMEOUT 120)
 endforeach()
 
+# checkpoints: >= 10 kill -9 cycles against running jobs, results identical to
+# uninterrupted runs (uses the sqlite3 CLI for PRAGMA integrity_check).
+add_test(NAME e2e.checkpoint_kill_cycles
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint_kill_cycles.sh
+                 $<TARGET_FILE_DIR:magfiltd> ${E2E_SCENE})
+set_tests_properties(e2e.checkpoint_kill_cycles PROPERTIES TIMEOUT 240)
+
 # access control: needs openssl for the certificates.
 add_test(NAME e2e.access_control
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/access_control.sh $<TARGET_FILE_DIR:magfiltd>

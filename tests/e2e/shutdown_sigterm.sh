@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # shutdown_sigterm.sh BIN SCENE: SIGTERM while a job runs and a watcher follows it: the
 # real magfiltd stops within 10 s, the watch stream ends with UNAVAILABLE and a
-# "reconnect" message (the watcher keeps reconnecting), the job goes back to QUEUED and
-# runs again after a restart on the same database, and the watcher sees it finish.
+# "reconnect" message (the watcher keeps reconnecting), the job writes a checkpoint and
+# goes back to QUEUED, after a restart on the same database it goes on from that
+# checkpoint (step > 0; the only one, at the default 60 s interval), and the watcher
+# sees it finish with every sample once.
 BIN=$1
 SCENE=$2
 source "$(dirname "$0")/e2e_lib.sh"
@@ -29,6 +31,8 @@ awk -v t="$took" 'BEGIN { exit !(t < 10) }' || fail "magfiltd took $took s to st
 grep -q "received SIGTERM" "$WORK/daemon1.log" || fail "no SIGTERM line"
 grep -q "stopped in" "$WORK/daemon1.log" || fail "no 'stopped in' line"
 grep -q "$id: .*re-queued" "$WORK/daemon1.log" || fail "the running job was not re-queued"
+grep -q "$id: checkpoint at step [1-9][0-9]* .*before shutdown" "$WORK/daemon1.log" ||
+  fail "no checkpoint of the running job at shutdown"
 
 sleep 0.5
 kill -0 "$WATCH_PID" 2>/dev/null || fail "watch exited instead of reconnecting: $(cat "$WORK/watch.log")"
@@ -40,7 +44,10 @@ rc=0
 wait "$WATCH_PID" || rc=$?
 [[ $rc -eq 0 ]] || fail "watch exited $rc after the restart: $(tail -3 "$WORK/watch.log")"
 [[ $(json_state "$id") == SUCCEEDED ]] || fail "job is $(json_state "$id") after the restart"
+grep -q "$id: resumed from its checkpoint at step [1-9]" "$WORK/daemon2.log" ||
+  fail "the job did not go on from its shutdown checkpoint: $(grep "$id" "$WORK/daemon2.log")"
+mf show "$id" | grep -q "^resumed: *from t = .* s, step [1-9]" || fail "show does not say where the job resumed"
 sed -n 's/^#\([0-9]*\) .*/\1/p' "$WORK/watch.out" >"$WORK/watch.seq"
 n=$(wc -l <"$WORK/watch.seq")
 seq 1 "$n" | cmp -s - "$WORK/watch.seq" || fail "watch samples are not 1..$n"
-echo "ok: SIGTERM stop in $took s; job $id re-ran and SUCCEEDED ($n samples)"
+echo "ok: SIGTERM stop in $took s; job $id resumed ($(mf show "$id" | sed -n 's/^resumed: *//p')) and SUCCEEDED ($n samples)"
