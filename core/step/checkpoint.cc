@@ -170,7 +170,7 @@ uint64_t model_fingerprint(const Model& m) {
     w.pod(x);
   const MagneticModel& g = m.mag;
   w.vec(std::vector<Vec3>{g.dir});
-  for (double x : {g.b, g.grad_b, g.h0, g.specific_m, g.mutual_tol}) w.pod(x);
+  for (double x : {g.b, g.grad_b, g.h0, g.specific_m, g.specific_m_bound, g.mutual_tol}) w.pod(x);
   w.pod(g.mutual_max_iter);
   w.pod(static_cast<int>(m.flow.kind));
   for (double x : {m.flow.dp, m.flow.r_m, m.flow.u_const, m.flow.k0, m.flow.tortuosity}) w.pod(x);
@@ -196,7 +196,7 @@ std::string save_checkpoint(const Model& m, const State& s, const RunProgress& r
   // time, integrator and far-part bookkeeping, diagnostics the loop reads
   w.pod(s.t), w.pod(s.step), w.pod(s.history_steps), w.pod(s.far_step);
   w.pod(s.max_overlap_rel), w.pod(s.kinetic_energy);
-  w.pod(s.mutual.iterations), w.pod(s.mutual.residual),
+  w.pod(s.mutual.iterations), w.pod(s.mutual.residual), w.pod(s.mutual.max_specific),
       w.pod(static_cast<uint8_t>(s.mutual.converged));
   // particles
   for (const auto* v : {&s.x, &s.v, &s.f, &s.omega, &s.torque, &s.wall_hist, &s.top_hist, &s.m})
@@ -271,7 +271,7 @@ void restore_checkpoint(const Model& m, std::string_view b, State& s, RunProgres
   Reader r(b.substr(kHeaderBytes, b.size() - kHeaderBytes - 8));
   r.pod(s.t), r.pod(s.step), r.pod(s.history_steps), r.pod(s.far_step);
   r.pod(s.max_overlap_rel), r.pod(s.kinetic_energy);
-  r.pod(s.mutual.iterations), r.pod(s.mutual.residual);
+  r.pod(s.mutual.iterations), r.pod(s.mutual.residual), r.pod(s.mutual.max_specific);
   s.mutual.converged = r.pod<uint8_t>() != 0;
   r.vec_fixed(s.x, "x"), r.vec_fixed(s.v, "v"), r.vec_fixed(s.f, "f");
   r.vec_fixed(s.omega, "omega"), r.vec_fixed(s.torque, "torque");
