@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "client/cli.h"
+#include "core/utf8.h"
 #include "io/csv.h"
 #include "io/proto_json.h"
 #include "io/scene_json.h"
@@ -44,6 +45,11 @@ int submit(const Context& ctx, const SubmitArgs& args) {
     *req.mutable_scene() = io::load_scene_file(args.scene_path, args.sets);
   } catch (const io::SceneError& e) {
     std::cerr << "magfilt: submit: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  // gRPC would refuse the request without saying why (protobuf strings are UTF-8)
+  if (const std::string why = utf8_problem(args.name); !why.empty()) {
+    std::cerr << "magfilt: submit: --name " << why << "\n";
     return kExitBadInput;
   }
   req.set_display_name(args.name);

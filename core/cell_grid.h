@@ -25,6 +25,12 @@ struct Grid {
   int index(int ix, int iy, int iz) const { return (iz * ny + iy) * nx + ix; }
 };
 
+// the most cells a grid over n particles has: max(2^22, 64 n), so that a tiny sphere in a
+// large box costs no memory (and nx ny nz fits an int). Wider cells find the same
+// neighbours (the stencil widens); only a box 64 times emptier than a suspension of solids
+// fraction 0.01 is affected.
+inline double max_grid_cells(size_t n) { return std::max(double(1 << 22), 64.0 * double(n)); }
+
 // cells at least `reach` wide; the stencil reaches ceil(reach / cell) cells each way, so a
 // box narrower than the reach yields several images of one particle, each with its shift
 inline Grid make_grid(const Model& m, const State& s, double reach) {
@@ -36,11 +42,19 @@ inline Grid make_grid(const Model& m, const State& s, double reach) {
   }
   g.nx = std::max(1, static_cast<int>(m.lx / reach));
   g.ny = std::max(1, static_cast<int>(m.ly / reach));
+  g.nz = std::max(1, static_cast<int>((zmax - zmin) / reach) + 1);
+  g.cz = reach;
+  const double max_cells = max_grid_cells(s.x.size());
+  if (double(g.nx) * g.ny * g.nz > max_cells) {
+    while (double(g.nx) * g.ny * g.nz > max_cells) {
+      int& widest = g.nz >= g.nx && g.nz >= g.ny ? g.nz : g.nx >= g.ny ? g.nx : g.ny;
+      widest = (widest + 1) / 2;
+    }
+    g.cz = std::max(reach, (zmax - zmin) / g.nz * (1 + 1e-12));  // nz cells still span z
+  }
   g.cx = m.lx / g.nx;
   g.cy = m.ly / g.ny;
   g.z0 = zmin;
-  g.cz = reach;
-  g.nz = std::max(1, static_cast<int>((zmax - zmin) / reach) + 1);
   g.kx = static_cast<int>(std::ceil(reach / g.cx));
   g.ky = static_cast<int>(std::ceil(reach / g.cy));
   g.kz = 1;

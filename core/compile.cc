@@ -75,6 +75,11 @@ void compile_particles(const v1::Scene& sc, Model& m) {
     m.inv_mass[i] = 1 / m.mass[i];
     m.inv_inertia[i] = 1 / (0.1 * m.mass[i] * di * di);  // sphere (docs/physics.md §4.4)
     m.drag_coef[i] = 3 * phys::pi * m.eta * di;             // paper eq. 3
+    // a density in range can still underflow the mass (7e-310 kg/m^3 did, found by the
+    // fuzzer): 1/m and 1/I must be numbers for the integrator
+    if (!(m.mass[i] > 0 && std::isfinite(m.inv_mass[i]) && std::isfinite(m.inv_inertia[i])))
+      fail("particles.density_kg_m3", "gives a particle of mass " + sig(m.mass[i], 3) + " kg at diameter " +
+                                          sig(di, 3) + " m, too small to integrate (got " + sig(m.rho_s, 3) + ")");
     m.d_min = std::min(m.d_min, di);
     m.d_max = std::max(m.d_max, di);
     dsum += di;
@@ -193,6 +198,16 @@ Model compile(const v1::Scene& sc) {
   m.seed = sc.particles().seed();
 
   compile_particles(sc, m);
+  // the analysis resolves the liquid column in layers of half a mean diameter (porosity
+  // profile, cake detection; the profile is stored with the result): a 20 nm bead under
+  // 1 m of liquid would be 1e8 layers, gigabytes and minutes per analysis
+  constexpr double kMaxColumn = 1e6;
+  if (m.liquid_height0 > kMaxColumn * m.d_mean)
+    fail("domain.liquid_height_m", "must be at most " + sig(kMaxColumn, 3) + " mean particle diameters (" +
+                                       sig(kMaxColumn * m.d_mean, 3) +
+                                       " m): the analysis resolves half a diameter (got " +
+                                       sig(m.liquid_height0, 3) + " m, " +
+                                       sig(m.liquid_height0 / m.d_mean, 3) + " diameters)");
   compile_flow(sc, m);
   compile_colloidal(sc, m);
   compile_magnetic(sc, m);
@@ -237,11 +252,23 @@ Model compile(const v1::Scene& sc) {
     m.dt = safety * m.dt_stable;
     m.dt_limited_by = ts.limited_by;
   }
+  if (!(m.dt > 0 && std::isfinite(m.dt)))
+    fail("numerics.dt_s", "the time step derived for this scene is " + sig(m.dt, 3) + " s (limited by " +
+                              ts.limited_by + ": " + ts.detail +
+                              "): the scene's numbers are out of proportion; give numerics.dt_s or correct them");
 
   m.end_time = sc.stop().end_time_s();
   m.stop_surface_meets_cake = sc.stop().when_surface_meets_cake();
   m.stop_min_rate_fraction = sc.stop().min_rate_fraction();
   m.max_steps = sc.stop().max_steps();
+  // a run that cannot end: more steps to the end time than stop.max_steps may ever allow
+  // (a time step of 1e-300 s would pass every range above and never finish)
+  const double steps_max = spec::of(spec::field(*v1::Stop::descriptor(), "max_steps"))->max();
+  if (m.max_steps == 0 && m.end_time / m.dt > steps_max)
+    fail(nu.dt_s() > 0 ? "numerics.dt_s" : "stop.end_time_s",
+         "gives " + sig(m.end_time / m.dt, 3) + " steps of " + sig(m.dt, 3) + " s to stop.end_time_s (" +
+             sig(m.end_time, 3) + " s); at most " + sig(steps_max, 3) +
+             " (stop.max_steps's maximum): use a larger numerics.dt_s, a shorter stop.end_time_s, or set stop.max_steps");
   m.sample_interval = or_default(nu.sample_interval_s(), m.end_time / 200);
   derive_intervals(m, nu.neighbor_check_every(), nu.moment_update_every(),
                    nu.analysis_every(), nu.flow_update_every());

@@ -32,4 +32,23 @@ ModelEstimate estimate_model(const Model& m) {
   return e;
 }
 
+double estimate_particle_count(const v1::Scene& sc) {
+  const auto& p = sc.particles();
+  if (p.explicit__size() > 0) return p.explicit__size();
+  if (p.count() > 0 || !(p.solids_volume_fraction() > 0)) return std::max(0, p.count());
+  const auto& dom = sc.domain();
+  const double d = p.diameter_m();
+  double d3 = d * d * d;  // E[d^3]
+  if (p.distribution() == v1::NORMAL) d3 += 3 * d * p.diameter_sigma_m() * p.diameter_sigma_m();
+  if (p.distribution() == v1::LOG_NORMAL) d3 *= std::exp(4.5 * p.diameter_sigma_ln() * p.diameter_sigma_ln());
+  if (p.distribution() == v1::NORMAL || p.distribution() == v1::LOG_NORMAL) {
+    const double lo = p.diameter_min_m() > 0 ? p.diameter_min_m() : d / 2;
+    const double hi = p.diameter_max_m() > 0 ? p.diameter_max_m() : 2 * d;
+    d3 = std::clamp(d3, lo * lo * lo, hi * hi * hi);
+  }
+  const double volume = p.solids_volume_fraction() * dom.lx_m() * dom.ly_m() * dom.liquid_height_m();
+  const double n = volume / (M_PI / 6 * d3);
+  return std::isfinite(n) ? n : INFINITY;
+}
+
 }  // namespace magfilt

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "core/model.h"
+#include "magfilt/v1/scene.pb.h"
 
 namespace magfilt {
 
@@ -23,5 +24,12 @@ struct ModelEstimate {
 };
 
 ModelEstimate estimate_model(const Model& m);
+
+// the number of particles compile() will create, from the scene alone (before the
+// diameters are drawn and placed): the explicit list, particles.count, or for a solids
+// volume fraction phi A H / E[pi d^3 / 6] with E[d^3] of the size law (untruncated, then
+// held between the truncation bounds' cubes). Validation bounds it, and the daemon checks
+// its particle limit with it before placement, so an absurd scene costs no placement.
+double estimate_particle_count(const v1::Scene& scene);
 
 }  // namespace magfilt

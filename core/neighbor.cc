@@ -161,8 +161,9 @@ void reserve_lists(const Model& m, State& s) {
   const size_t nx = std::max(1, static_cast<int>(m.lx / reach));
   const size_t ny = std::max(1, static_cast<int>(m.ly / reach));
   const size_t nz = static_cast<size_t>(std::max(m.liquid_height0, m.d_max) / reach) + 3;
-  s.cell_head.reserve(nx * ny * nz);
-  s.cell_start.reserve(nx * ny * nz + 1);
+  const size_t cells = size_t(std::min(double(nx) * ny * nz, detail::max_grid_cells(n)));
+  s.cell_head.reserve(cells);
+  s.cell_start.reserve(cells + 1);
   s.cell_next.reserve(n);
 }
 

@@ -85,9 +85,16 @@ bool place_random(const std::vector<double>& radius, double lx, double ly, doubl
   if (n == 0) return true;
   const double rmax = *std::max_element(radius.begin(), radius.end());
   // cell grid of size >= 2 rmax for the overlap test
-  const int nx = std::max(1, static_cast<int>(lx / (2 * rmax)));
-  const int ny = std::max(1, static_cast<int>(ly / (2 * rmax)));
-  const int nz = std::max(1, static_cast<int>(height / (2 * rmax)));
+  int nx = std::max(1, static_cast<int>(lx / (2 * rmax)));
+  int ny = std::max(1, static_cast<int>(ly / (2 * rmax)));
+  int nz = std::max(1, static_cast<int>(height / (2 * rmax)));
+  // at most max(2^16, 8 n) cells: a tiny sphere in a large box would ask for 1e21. Wider
+  // cells test the same neighbours (the placement does not depend on the grid).
+  const double max_cells = std::max(double(1 << 16), 8.0 * n);
+  while (double(nx) * ny * nz > max_cells) {
+    int& widest = nz >= nx && nz >= ny ? nz : nx >= ny ? nx : ny;
+    widest = (widest + 1) / 2;
+  }
   const double cx = lx / nx, cy = ly / ny, cz = height / nz;
   std::vector<std::vector<int>> cells(static_cast<size_t>(nx) * ny * nz);
   auto cell = [&](int ix, int iy, int iz) -> std::vector<int>& {

@@ -271,7 +271,7 @@ void derive_intervals(Model& m, int neighbor, int moment, int analysis,
   const double per_step = impact_speed(m) * m.dt;
   auto steps_for = [&](double frac) {
     const double s = frac * m.d_mean / per_step;
-    return static_cast<int>(std::clamp(s, 1.0, 1e6));
+    return s > 1 ? static_cast<int>(std::min(s, 1e6)) : 1;  // NaN (0 / 0) gives 1
   };
   m.every_neighbor = neighbor > 0 ? neighbor : 1;  // the skin check is as cheap as a drift
   m.every_moment = moment > 0 ? moment : steps_for(0.01);

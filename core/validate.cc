@@ -6,9 +6,11 @@
 #include <optional>
 
 #include "core/compile.h"
+#include "core/estimate.h"
 #include "core/format.h"
 #include "core/run.h"
 #include "core/scene_spec.h"
+#include "core/utf8.h"
 
 namespace magfilt {
 
@@ -92,12 +94,34 @@ void check_explicit(Checker& c, const v1::Scene& sc) {
   }
 }
 
+// the diameters are drawn by rejection from the truncated law (placement.cc): a window that
+// holds almost none of it never yields a diameter (a NORMAL law with sigma > 0 truncated to
+// [d, d] drew forever)
+void check_truncation(Checker& c, const v1::Particles& p) {
+  const bool normal = p.distribution() == v1::NORMAL, log_normal = p.distribution() == v1::LOG_NORMAL;
+  const double d = p.diameter_m(), sigma = normal ? p.diameter_sigma_m() : p.diameter_sigma_ln();
+  if (!(normal || log_normal) || !(sigma > 0) || !(d > 0)) return;
+  const double lo = p.diameter_min_m() ? p.diameter_min_m() : d / 2;
+  const double hi = p.diameter_max_m() ? p.diameter_max_m() : 2 * d;
+  if (!(lo > 0 && lo <= d && hi >= d)) return;  // reported above
+  const double a = normal ? (lo - d) / sigma : std::log(lo / d) / sigma;
+  const double b = normal ? (hi - d) / sigma : std::log(hi / d) / sigma;
+  const double mass = 0.5 * (std::erf(b / M_SQRT2) - std::erf(a / M_SQRT2));
+  constexpr double kMinMass = 0.01;
+  if (!(mass >= kMinMass))
+    c.add("particles.diameter_min_m", "the truncation [" + num(lo) + ", " + num(hi) + "] m holds " + num(mass) +
+                                          " of the size law; at least " + num(kMinMass) +
+                                          " is needed to draw the diameters: widen [diameter_min_m, diameter_max_m] "
+                                          "or lower the sigma (0 gives diameter_m alone)");
+}
+
 }  // namespace
 
 std::vector<FieldError> check_scene_fields(const v1::Scene& sc) {
   std::vector<FieldError> out;
   Checker c{sc, out};
-  if (sc.name().size() > 200) c.add("name", "must be at most 200 characters (got " + std::to_string(sc.name().size()) + ")");
+  if (const std::string why = utf8_problem(sc.name()); !why.empty()) c.add("name", why);
+  else if (utf8_length(sc.name()) > 200) c.add("name", "must be at most 200 characters (got " + std::to_string(utf8_length(sc.name())) + ")");
 
   const auto& d = sc.domain();
   c.fields(d, "domain");
@@ -114,11 +138,22 @@ std::vector<FieldError> check_scene_fields(const v1::Scene& sc) {
       c.add("particles.diameter_min_m", "must satisfy 0 < diameter_min_m <= diameter_m <= diameter_max_m (got " +
                                             num(lo) + ", " + num(p.diameter_m()) + ", " + num(hi) + ")");
   }
+  check_truncation(c, p);
   // count 0 with a liquid height given is an explicit empty run (pure filter medium)
   if (p.explicit__size() == 0 && p.count() == 0 && p.solids_volume_fraction() == 0 && d.liquid_height_m() == 0)
     c.add("particles.count", "must be > 0 (or set particles.solids_volume_fraction, or list particles.explicit, or give domain.liquid_height_m for a run without particles)");
   if (p.explicit__size() == 0 && d.liquid_height_m() == 0 && !(p.solids_volume_fraction() > 0 && p.count() > 0))
     c.add("domain.liquid_height_m", "must be > 0 unless both particles.count and particles.solids_volume_fraction are set (got 0)");
+  // the count a solids fraction or a list gives is bounded like particles.count: drawing
+  // and placing more would exhaust memory before any limit is checked
+  const double n_max = spec::of(spec::field(*v1::Particles::descriptor(), "count"))->max();
+  if (p.explicit__size() > n_max)
+    c.add("particles.explicit", "at most " + num(n_max) + " particles (got " + std::to_string(p.explicit__size()) + ")");
+  else if (p.count() == 0 && estimate_particle_count(sc) > n_max)
+    c.add("particles.solids_volume_fraction", "gives about " + num(estimate_particle_count(sc)) +
+                                                  " particles in the domain; at most " + num(n_max) +
+                                                  " (particles.count's maximum): lower it or the domain (got " +
+                                                  num(p.solids_volume_fraction()) + ")");
   check_explicit(c, sc);
   const double dmax = p.diameter_max_m() ? p.diameter_max_m() : p.diameter_m() * (p.distribution() > 1 ? 2 : 1);
   if (d.lx_m() > 0 && d.lx_m() < 3 * dmax) c.add("domain.lx_m", "must be >= 3 particle diameters (" + num(3 * dmax) + " m) (got " + num(d.lx_m()) + ")");

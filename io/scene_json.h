@@ -16,6 +16,10 @@ class SceneError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+// the largest scene text accepted [bytes]: magfiltd's default message limit (64 MiB), which
+// an explicit list of ~500k particles fills.
+inline constexpr size_t kMaxSceneBytes = 64u << 20;
+
 // protobuf JSON mapping -> Scene, unknown fields rejected. Throws SceneError.
 v1::Scene scene_from_json(const std::string& json_text);
 
@@ -27,7 +31,8 @@ v1::Scene scene_with_overrides(const std::string& json_text, const std::vector<s
 // reads the file and calls scene_with_overrides. Throws SceneError.
 v1::Scene load_scene_file(const std::string& path, const std::vector<std::string>& sets);
 
-// reads a whole file; throws SceneError naming the path when it cannot.
+// reads a whole file of at most kMaxSceneBytes; throws SceneError naming the path when it
+// cannot or the file is larger.
 std::string read_file(const std::string& path);
 
 }  // namespace magfilt::io

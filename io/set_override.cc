@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/utf8.h"
 #include "io/scene_json.h"
 
 namespace magfilt::io {
@@ -17,6 +18,15 @@ SetOverride parse_set(const std::string& arg) {
   SetOverride out;
   std::string path = arg.substr(0, eq);
   std::string value = arg.substr(eq + 1);
+  // checked before either is quoted or echoed: the JSON writer rejects invalid UTF-8, and
+  // a value longer than any scene field needs would only be echoed back in an error.
+  if (auto why = utf8_problem(path); !why.empty()) throw SceneError("--set: the path " + why);
+  if (auto why = utf8_problem(value); !why.empty())
+    throw SceneError("--set " + path + ": the value " + why);
+  if (value.size() > kMaxSetValueBytes) {
+    throw SceneError("--set " + path + ": the value has " + std::to_string(value.size()) +
+                     " bytes; at most " + std::to_string(kMaxSetValueBytes) + " are accepted");
+  }
   // split the path at dots; every segment must be non-empty.
   size_t start = 0;
   while (true) {
@@ -51,10 +61,8 @@ std::string joined(const std::vector<std::string>& path, size_t upto) {
   return s;
 }
 
-}  // namespace
-
-std::string apply_set(std::string_view tree_json, const SetOverride& set) {
-  if (set.path.empty()) throw SceneError("--set: empty path");
+// apply_set without the translation of the JSON library's exceptions.
+std::string walk_and_set(std::string_view tree_json, const SetOverride& set) {
   nlohmann::json tree = nlohmann::json::parse(tree_json, nullptr, /*allow_exceptions=*/false);
   if (tree.is_discarded()) throw SceneError("--set: the scene is not valid JSON");
   nlohmann::json* node = &tree;
@@ -80,6 +88,18 @@ std::string apply_set(std::string_view tree_json, const SetOverride& set) {
   }
   *node = nlohmann::json::parse(set.value_json);
   return tree.dump();
+}
+
+}  // namespace
+
+std::string apply_set(std::string_view tree_json, const SetOverride& set) {
+  if (set.path.empty()) throw SceneError("--set: empty path");
+  try {
+    return walk_and_set(tree_json, set);
+  } catch (const nlohmann::json::exception& e) {
+    // invalid UTF-8 in a hand-made SetOverride or tree (parse_set rejects it earlier)
+    throw SceneError("--set " + joined(set.path, set.path.size()) + ": " + e.what());
+  }
 }
 
 }  // namespace magfilt::io

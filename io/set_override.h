@@ -14,7 +14,11 @@ struct SetOverride {
   std::string value_json;
 };
 
-// parses "process.pressure_pa=1.6e5"; throws SceneError on a missing '=' or empty segment.
+// the longest --set value accepted [bytes]: no scene text field needs more.
+inline constexpr size_t kMaxSetValueBytes = 64 * 1024;
+
+// parses "process.pressure_pa=1.6e5"; throws SceneError on a missing '=', an empty
+// segment, text that is not UTF-8 or a value over kMaxSetValueBytes.
 SetOverride parse_set(const std::string& arg);
 
 // the JSON object text `tree_json` with the value set at the path (compact JSON out),

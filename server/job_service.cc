@@ -14,6 +14,7 @@
 #include "core/compile.h"
 #include "core/estimate.h"
 #include "core/run.h"
+#include "core/utf8.h"
 #include "io/proto_json.h"
 #include "io/sha256.h"
 #include "version/version.h"
@@ -44,6 +45,18 @@ Status permission_denied(const Caller& who, const std::string& id, const std::st
   return Status(StatusCode::PERMISSION_DENIED,
                 "job " + id + " belongs to " + (owner.empty() ? "nobody" : owner) +
                     "; only its owner or an admin may change it (you are " + who.user + ")");
+}
+
+// a job id as the request gave it (without "jobs/"): required, and short, so that no
+// error echoes a megabyte back (ids are 16 hex digits).
+Status check_id(const std::string& id) {
+  if (id.empty()) return Status(StatusCode::INVALID_ARGUMENT, "id: required");
+  if (id.size() > 64) {
+    return Status(StatusCode::INVALID_ARGUMENT,
+                  "id: at most 64 characters (got " + std::to_string(id.size()) +
+                      "); job ids are 16 hex digits");
+  }
+  return Status::OK;
 }
 
 }  // namespace
@@ -119,10 +132,15 @@ std::optional<v1::Job> JobServiceImpl::load(const std::string& id, bool with_sce
 }
 
 Status JobServiceImpl::check_create(const v1::CreateJobRequest& req) {
-  if (req.display_name().size() > kMaxDisplayName) {
+  // gRPC's parser refuses invalid UTF-8 in a string field already; this names the field
+  // for a request that reaches the service another way (in-process callers).
+  if (std::string why = utf8_problem(req.display_name()); !why.empty()) {
+    return Status(StatusCode::INVALID_ARGUMENT, "display_name: " + why);
+  }
+  if (utf8_length(req.display_name()) > kMaxDisplayName) {
     return Status(StatusCode::INVALID_ARGUMENT,
                   "display_name: at most 200 characters (got " +
-                      std::to_string(req.display_name().size()) + ")");
+                      std::to_string(utf8_length(req.display_name())) + ")");
   }
   if (!req.has_scene()) return Status(StatusCode::INVALID_ARGUMENT, "scene: required");
   auto errors = check_scene_fields(req.scene());
@@ -141,6 +159,21 @@ Status JobServiceImpl::check_create(const v1::CreateJobRequest& req) {
 
 Status JobServiceImpl::create(const Caller& who, const v1::CreateJobRequest& req,
                               v1::Job* resp) {
+  const ServiceLimits& lim = cfg_.limits;
+  // the particle limit before placement: drawing and placing an absurd count is the cost
+  // the limit is there to refuse (the exact count is checked again after compile).
+  if (const double n = estimate_particle_count(req.scene());
+      lim.max_particles > 0 && n > lim.max_particles) {
+    const auto& p = req.scene().particles();
+    const bool listed = p.explicit__size() > 0, counted = p.count() > 0;
+    return Status(StatusCode::INVALID_ARGUMENT,
+                  fmt::format("{}: {}{:.0f} particles exceeds this daemon's limit of {} per job "
+                              "(magfiltd --max-particles)",
+                              listed    ? "particles.explicit"
+                              : counted ? "particles.count"
+                                        : "particles.solids_volume_fraction",
+                              listed || counted ? "" : "about ", n, lim.max_particles));
+  }
   // compiled once here (placement included); the worker runs this model.
   std::shared_ptr<const Model> model;
   try {
@@ -149,7 +182,6 @@ Status JobServiceImpl::create(const Caller& who, const v1::CreateJobRequest& req
     return Status(StatusCode::INVALID_ARGUMENT, join_field_errors({e.field}));
   }
   const ModelEstimate est = estimate_model(*model);
-  const ServiceLimits& lim = cfg_.limits;
   auto over = [](const std::string& field, const std::string& what, const std::string& limit) {
     return Status(StatusCode::INVALID_ARGUMENT,
                   field + ": " + what + " exceeds this daemon's limit of " + limit);
@@ -198,7 +230,7 @@ Status JobServiceImpl::create(const Caller& who, const v1::CreateJobRequest& req
 
 Status JobServiceImpl::get(const v1::GetJobRequest& req, v1::Job* resp) {
   std::string id = job_id_from(req.id());
-  if (id.empty()) return Status(StatusCode::INVALID_ARGUMENT, "id: required");
+  if (Status st = check_id(id); !st.ok()) return st;
   auto job = load(id, true);
   if (!job) return not_found(id);
   *resp = std::move(*job);
@@ -232,7 +264,7 @@ Status JobServiceImpl::list(const v1::ListJobsRequest& req, v1::ListJobsResponse
 Status JobServiceImpl::cancel(const Caller& who, const v1::CancelJobRequest& req,
                               v1::Job* resp) {
   std::string id = job_id_from(req.id());
-  if (id.empty()) return Status(StatusCode::INVALID_ARGUMENT, "id: required");
+  if (Status st = check_id(id); !st.ok()) return st;
   auto job = store_.get_job(id, {.scene = false, .result = false, .latest = false});
   if (!job) return not_found(id);
   if (!who.may_modify(job->owner())) return permission_denied(who, id, job->owner());
@@ -250,7 +282,7 @@ Status JobServiceImpl::cancel(const Caller& who, const v1::CancelJobRequest& req
 
 Status JobServiceImpl::remove(const Caller& who, const v1::DeleteJobRequest& req) {
   std::string id = job_id_from(req.id());
-  if (id.empty()) return Status(StatusCode::INVALID_ARGUMENT, "id: required");
+  if (Status st = check_id(id); !st.ok()) return st;
   // the owner check and the delete are two statements: a job's owner never changes, so
   // a concurrent delete only turns this into NOT_FOUND.
   auto job = store_.get_job(id, {.scene = false, .result = false, .latest = false});
@@ -272,7 +304,7 @@ Status JobServiceImpl::remove(const Caller& who, const v1::DeleteJobRequest& req
 
 Status JobServiceImpl::samples(const v1::ListSamplesRequest& req, v1::ListSamplesResponse* resp) {
   std::string id = job_id_from(req.id());
-  if (id.empty()) return Status(StatusCode::INVALID_ARGUMENT, "id: required");
+  if (Status st = check_id(id); !st.ok()) return st;
   if (req.page_size() < 0 || req.page_size() > 100000) {
     return Status(StatusCode::INVALID_ARGUMENT,
                   "page_size: must be in [0, 100000] (got " + std::to_string(req.page_size()) + ")");
@@ -304,7 +336,7 @@ Status JobServiceImpl::samples(const v1::ListSamplesRequest& req, v1::ListSample
 Status JobServiceImpl::particles(const v1::ListParticlesRequest& req,
                                  v1::ListParticlesResponse* resp) {
   std::string id = job_id_from(req.id());
-  if (id.empty()) return Status(StatusCode::INVALID_ARGUMENT, "id: required");
+  if (Status st = check_id(id); !st.ok()) return st;
   if (req.page_size() < 0 || req.page_size() > 1000000) {
     return Status(StatusCode::INVALID_ARGUMENT, "page_size: must be in [0, 1000000] (got " +
                                                     std::to_string(req.page_size()) + ")");
@@ -413,7 +445,7 @@ grpc::ServerWriteReactor<v1::WatchJobEvent>* JobServiceImpl::WatchJob(
     return new FailedWatch(Status(StatusCode::UNAVAILABLE, "magfiltd is shutting down; reconnect"));
   }
   std::string id = job_id_from(req->id());
-  if (id.empty()) return new FailedWatch(Status(StatusCode::INVALID_ARGUMENT, "id: required"));
+  if (Status st = check_id(id); !st.ok()) return new FailedWatch(st);
   if (req->from_seq() < 0) {
     return new FailedWatch(Status(StatusCode::INVALID_ARGUMENT,
                                   "from_seq: must be >= 0 (got " +
