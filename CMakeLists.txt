@@ -13,6 +13,21 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # what the compiler chose to fuse (determinism across builds of the same code).
 add_compile_options(-Wall -Wextra -ffp-contract=off)
 
+# MAGFILT_FUZZ=ON (clang only, a build directory of its own: tools/fuzz.sh): every target is
+# compiled with libFuzzer coverage, AddressSanitizer and UndefinedBehaviorSanitizer, and
+# tests/fuzz/ adds the harnesses. Build only the harness target there.
+option(MAGFILT_FUZZ "build the libFuzzer harnesses of tests/fuzz/ (clang)" OFF)
+if(MAGFILT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MAGFILT_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  # -O1: the sanitizers' usual level, and a third of the compile time of the core's -O3
+  set(CMAKE_CXX_FLAGS_RELEASE "-O1")
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -gline-tables-only)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Threads REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
@@ -34,4 +49,8 @@ add_subdirectory(bench)
 add_subdirectory(tools)
 
 enable_testing()
-add_subdirectory(tests)
+if(MAGFILT_FUZZ)
+  add_subdirectory(tests/fuzz)
+else()
+  add_subdirectory(tests)
+endif()

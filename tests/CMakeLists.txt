@@ -54,3 +54,13 @@ foreach(f IN LISTS e2e_scripts)
     message(FATAL_ERROR "tests/e2e/${n}.sh has no ctest entry (add it to tests/e2e/CMakeLists.txt)")
   endif()
 endforeach()
+
+# a short fuzz run: builds tests/fuzz/ with clang (ASan + UBSan, build directory fuzz/ here)
+# and fuzzes scene parsing, --set, validation and compile for 60 s from the repository's
+# scenes; fails on any crash, hang or memory blow-up (tools/fuzz.sh for long runs).
+# Skipped (77) without clang and its sanitizer runtime.
+add_test(NAME fuzz.scene_short
+         COMMAND env MAGFILT_FUZZ_BUILD_DIR=${PROJECT_BINARY_DIR}/fuzz
+                 CMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+                 bash ${PROJECT_SOURCE_DIR}/tools/fuzz.sh --ci 60)
+set_tests_properties(fuzz.scene_short PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 LABELS fuzz)
