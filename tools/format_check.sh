@@ -10,7 +10,10 @@ files=(
   io/set_override.cc io/set_override.h io/sha256.cc io/sha256.h
   server/record_columns.cc server/record_columns.h
   client/cli_table.cc core/format.h core/scene_spec.cc core/scene_spec.h tools/scene_docs.cc
-  tests/core/compile_test.cc tests/core/validation_test.cc
+  tests/core/compile_test.cc tests/core/validation_test.cc core/utf8.h core/estimate.h
+  tests/fuzz/scene_fuzz.cc tests/fuzz/request_fuzz.cc tests/service/hostile_input_test.cc
+  tests/service/hostile_requests_test.cc tests/core/utf8_test.cc
+  tests/core/particle_estimate_test.cc tests/core/extreme_scales_test.cc
 )
 command -v clang-format >/dev/null || { echo "format_check: clang-format not installed" >&2; exit 1; }
 bad=0

@@ -2,9 +2,14 @@
 add_executable(magfilt_service_tests store_test.cc io_test.cc service_test.cc
                                      cli_test.cc health_reflection_test.cc
                                      live_fanout_test.cc test_scenes.cc auth_test.cc
-                                     failure_test.cc limits_test.cc store_readers_test.cc)
+                                     failure_test.cc limits_test.cc store_readers_test.cc
+                                     hostile_input_test.cc hostile_requests_test.cc)
 target_include_directories(magfilt_service_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(magfilt_service_tests PRIVATE magfilt_server magfilt_cli
                                                     nlohmann_json::nlohmann_json GTest::gtest
                                                     GTest::gtest_main)
+# hostile_input_test.cc runs magfilt-sim on bad scene files.
+add_dependencies(magfilt_service_tests magfilt-sim)
+set_property(SOURCE hostile_input_test.cc APPEND PROPERTY COMPILE_DEFINITIONS
+             MAGFILT_SIM_PATH="$<TARGET_FILE:magfilt-sim>")
 gtest_discover_tests(magfilt_service_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
