@@ -13,6 +13,8 @@
 #include <fstream>
 #include <string>
 
+#include <google/protobuf/stubs/logging.h>
+
 #include "core/compile.h"
 #include "core/estimate.h"
 #include "core/run.h"
@@ -28,6 +30,9 @@ constexpr double kMaxStateBytes = 64 << 20;
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int* argc, char*** argv) {
+  // protobuf logs every string that is not UTF-8 (most inputs): quiet, the run is faster
+  google::protobuf::SetLogHandler(
+      [](google::protobuf::LogLevel, const char*, int, const std::string&) {});
   if (*argc < 3 || std::string((*argv)[1]) != "--write-seeds") return 0;
   const std::string out = (*argv)[2];
   for (int i = 3; i < *argc; ++i) {
