@@ -64,7 +64,22 @@ struct SubmitArgs {
 int submit(const Context& ctx, const SubmitArgs& args);
 // samples_to: where the per-sample lines go (submit --watch keeps stdout for the id).
 int watch(const Context& ctx, const std::string& id, std::ostream& samples_to);
-int list(const Context& ctx, const std::string& state, bool json);
+// study: only that study's jobs ("" for all).
+int list(const Context& ctx, const std::string& state, bool json, const std::string& study = "");
+
+// `magfilt sweep SCENE --set PATH=V1,V2,...`: the cartesian product of the values as one
+// study (cli_study.cc); prints the study id, and each job (id, labels) to stderr.
+struct SweepArgs {
+  std::string scene_path;
+  // PATH=V1,V2,... each (a single value sets the field for every job).
+  std::vector<std::string> sets;
+  std::string name;
+};
+int sweep(const Context& ctx, const SweepArgs& args);
+// `magfilt import DIR...`: each magfilt-sim output directory (scene.json, samples.csv,
+// result.json, particles.csv) read here and stored by the daemon as a finished job
+// (ImportJob); prints one job id per directory.
+int import_dirs(const Context& ctx, const std::vector<std::string>& dirs, const std::string& name);
 int show(const Context& ctx, const std::string& id, bool json);
 int samples(const Context& ctx, const std::string& id, bool csv);
 // the final particles of a finished job; csv: the columns of magfilt-sim's particles.csv.

@@ -57,8 +57,9 @@ int submit(const Context& ctx, const SubmitArgs& args) {
   return watch(ctx, job.id(), std::cerr);
 }
 
-int list(const Context& ctx, const std::string& state_arg, bool json) {
+int list(const Context& ctx, const std::string& state_arg, bool json, const std::string& study) {
   v1::ListJobsRequest req;
+  req.set_study_id(study);
   if (!state_arg.empty()) {
     // state names in any case: --state succeeded works too.
     std::string state = state_arg;
@@ -90,7 +91,13 @@ int list(const Context& ctx, const std::string& state_arg, bool json) {
     return kExitOk;
   }
   std::printf("%-16s  %-9s  %-20s  %-12s  %s\n", "ID", "STATE", "CREATED", "SIMULATED", "NAME");
-  for (const auto& j : all.jobs()) std::cout << list_row(j) << "\n";
+  for (const auto& j : all.jobs()) {
+    std::cout << list_row(j);
+    // a study's jobs: where each runs (the Slurm array task).
+    if (!study.empty() && !j.slurm_job_id().empty())
+      std::cout << "  [slurm " << j.slurm_job_id() << "]";
+    std::cout << "\n";
+  }
   return kExitOk;
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <map>
 
 #include <google/protobuf/util/time_util.h>
 
@@ -64,6 +65,18 @@ std::string job_summary(const v1::Job& job) {
   line("ended:        ", format_time(job.end_time()));
   line("scene hash:   ", job.scene_hash());
   line("code version: ", job.code_version());
+  if (!job.executor().empty()) {
+    std::string where = job.executor();
+    if (!job.slurm_job_id().empty()) where += ", Slurm job " + job.slurm_job_id();
+    if (!job.node().empty()) where += ", on " + job.node();
+    line("runs on:      ", where);
+  }
+  if (!job.study_id().empty()) {
+    std::string labels;
+    std::map<std::string, std::string> sorted(job.labels().begin(), job.labels().end());
+    for (const auto& [k, v] : sorted) labels += " " + k + "=" + v;
+    line("study:        ", job.study_id() + labels);
+  }
   if (!job.error().empty()) line("error:        ", job.error());
   if (job.latest().seq() > 0) line("latest:       ", sample_line(job.latest()));
   if (!job.has_result()) return o;

@@ -64,10 +64,25 @@ int main(int argc, char** argv) {
   watch->add_option("--reconnect", ctx.reconnect_s, "keep reconnecting this long [s]")
       ->capture_default_str();
 
-  std::string state;
+  cli::SweepArgs sw;
+  auto* sweep = app.add_subcommand(
+      "sweep", "queue a study: one job per combination of the --set values; prints its id");
+  sweep->add_option("scene", sw.scene_path, "base scene file (JSON)")->required();
+  sweep->add_option("--set", sw.sets, "PATH=V1,V2,... values of a scene field (repeatable)")
+      ->required();
+  sweep->add_option("--name", sw.name, "study label (default: the scene's name)");
+
+  std::vector<std::string> import_dirs;
+  auto* import = app.add_subcommand(
+      "import", "store magfilt-sim output directories as finished jobs; prints their ids");
+  import->add_option("dirs", import_dirs, "magfilt-sim --out directories")->required();
+  import->add_option("--name", sub.name, "job label (default: the scene's name)");
+
+  std::string state, study;
   bool json = false;
   auto* list = app.add_subcommand("list", "jobs, newest first");
   list->add_option("--state", state, "QUEUED, RUNNING, SUCCEEDED, FAILED or CANCELLED");
+  list->add_option("--study", study, "only the jobs of this study (magfilt sweep's id)");
   list->add_flag("--json", json, "protobuf JSON");
 
   auto* show = app.add_subcommand("show", "one job with its result summary");
@@ -114,7 +129,9 @@ int main(int argc, char** argv) {
   }
   if (*submit) return cli::submit(ctx, sub);
   if (*watch) return cli::watch(ctx, id, std::cout);
-  if (*list) return cli::list(ctx, state, json);
+  if (*sweep) return cli::sweep(ctx, sw);
+  if (*import) return cli::import_dirs(ctx, import_dirs, sub.name);
+  if (*list) return cli::list(ctx, state, json, study);
   if (*show) return cli::show(ctx, id, json);
   if (*samples) return cli::samples(ctx, id, csv);
   if (*particles) return cli::particles(ctx, id, csv);

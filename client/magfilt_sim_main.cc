@@ -1,5 +1,8 @@
 // magfilt-sim: runs one scene headless, in-process, and writes what magfiltd stores:
-// DIR/samples.csv, DIR/result.json, DIR/particles.csv.
+// DIR/scene.json (the scene as run, --set applied), DIR/samples.csv (append-only, one
+// flushed row per sample with its seq, so that a reader such as magfiltd's Slurm
+// executor can follow it while the run goes on), DIR/result.json, DIR/particles.csv.
+// `magfilt import DIR` loads such a directory into magfiltd.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -19,16 +22,18 @@ namespace {
 class FileSink : public magfilt::RunSink {
  public:
   explicit FileSink(std::ofstream& out) : out_(out) {
-    out_ << magfilt::io::samples_csv_header();
+    out_ << magfilt::io::samples_csv_header() << std::flush;
   }
   void on_sample(const magfilt::v1::Sample& sample) override {
     // seq numbered as the daemon numbers it.
     magfilt::v1::Sample s = sample;
     s.set_seq(++seq_);
-    out_ << magfilt::io::samples_csv_row(s);
+    // flushed per row: whole rows reach the file as they are made (a reader takes only
+    // lines that end in a newline).
+    out_ << magfilt::io::samples_csv_row(s) << std::flush;
     if (seq_ % 20 == 1) {
-      std::fprintf(stderr, "t=%.4g s  V/A=%.4g m  h_cake=%.4g m  u=%.4g m/s  eps=%.4f\n",
-                   s.t_s(), s.specific_filtrate_m3_per_m2(), s.cake_height_m(),
+      std::fprintf(stderr, "t=%.4g s  V/A=%.4g m  h_cake=%.4g m  u=%.4g m/s  eps=%.4f\n", s.t_s(),
+                   s.specific_filtrate_m3_per_m2(), s.cake_height_m(),
                    s.filtrate_velocity_m_per_s(), s.cake_porosity());
     }
   }
@@ -93,6 +98,14 @@ int main(int argc, char** argv) {
               << (ec ? " (" + ec.message() + ")" : std::string()) << "\n";
     return 2;
   }
+  {
+    std::ofstream scene_out(out_dir + "/scene.json");
+    scene_out << sio::to_json(scene, true) << "\n";
+    if (!scene_out) {
+      std::cerr << "magfilt-sim: --out " << out_dir << ": cannot write scene.json\n";
+      return 2;
+    }
+  }
   FileSink sink(samples);
   magfilt::RunOutcome out = magfilt::run_scene(scene, sink);
   samples.close();
@@ -109,9 +122,9 @@ int main(int argc, char** argv) {
 
   switch (out.status) {
     case magfilt::RunOutcome::Status::kSucceeded:
-      std::cerr << "magfilt-sim: done: " << out.result.stop_reason() << " at t = "
-                << out.result.t_end_s() << " s, " << out.result.steps() << " steps; wrote "
-                << out_dir << "/{samples.csv,result.json,particles.csv}\n";
+      std::cerr << "magfilt-sim: done: " << out.result.stop_reason()
+                << " at t = " << out.result.t_end_s() << " s, " << out.result.steps()
+                << " steps; wrote " << out_dir << "/{samples.csv,result.json,particles.csv}\n";
       return 0;
     case magfilt::RunOutcome::Status::kCancelled:
       std::cerr << "magfilt-sim: cancelled\n";

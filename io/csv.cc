@@ -1,6 +1,7 @@
 // csv.cc: CSV header and rows from a record message's descriptor.
 #include "io/csv.h"
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
@@ -56,6 +57,39 @@ std::string csv_row(const pb::Message& record) {
     }
   }
   return row + "\n";
+}
+
+bool csv_parse_row(std::string_view line, pb::Message* record) {
+  const pb::Descriptor& d = *record->GetDescriptor();
+  const pb::Reflection& r = *record->GetReflection();
+  size_t pos = 0;
+  for (int i = 0; i < d.field_count(); ++i) {
+    const pb::FieldDescriptor& f = *d.field(i);
+    check_record_field(f);
+    size_t end = line.find(',', pos);
+    bool last = i + 1 == d.field_count();
+    if (last ? end != std::string_view::npos : end == std::string_view::npos) return false;
+    if (last) end = line.size();
+    std::string cell(line.substr(pos, end - pos));
+    if (cell.empty()) return false;
+    char* stop = nullptr;
+    errno = 0;
+    if (f.cpp_type() == pb::FieldDescriptor::CPPTYPE_DOUBLE) {
+      double v = std::strtod(cell.c_str(), &stop);
+      if (*stop) return false;
+      r.SetDouble(record, &f, v);
+    } else {
+      long long v = std::strtoll(cell.c_str(), &stop, 10);
+      if (*stop || errno == ERANGE) return false;
+      if (f.cpp_type() == pb::FieldDescriptor::CPPTYPE_INT64) {
+        r.SetInt64(record, &f, int64_t(v));
+      } else {
+        r.SetInt32(record, &f, int32_t(v));
+      }
+    }
+    pos = end + 1;
+  }
+  return true;
 }
 
 }  // namespace magfilt::io

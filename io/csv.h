@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/message.h>
@@ -18,6 +19,11 @@ namespace magfilt::io {
 std::string csv_header(const google::protobuf::Descriptor& record);
 // one row: integers in decimal, doubles in their shortest round-trip text.
 std::string csv_row(const google::protobuf::Message& record);
+
+// one row of csv_row's output (without the newline) back into `record`, fields in
+// descriptor order. False (record partly set) on a wrong column count or a cell that is
+// not a number of the field's type; doubles read back exactly what csv_row wrote.
+bool csv_parse_row(std::string_view line, google::protobuf::Message* record);
 
 // a record column is an int32, int64 or double scalar; throws std::invalid_argument naming
 // any other field (records are flat).

@@ -56,8 +56,23 @@ Daemon::Daemon(DaemonOptions opts) {
   for (const auto& id : store_->recovered_on_open()) {
     spdlog::warn("job {}: was RUNNING when the last daemon stopped; re-queued", id);
   }
-  runner_ = std::make_unique<JobRunner>(*store_, hub_, workers, opts.run);
-  for (const auto& id : store_->queued_ids()) runner_->enqueue(id);
+  if (opts.executor == "slurm") {
+    runner_ = std::make_unique<SlurmExecutor>(*store_, hub_, opts.slurm);
+  } else if (opts.executor == "local") {
+    runner_ = std::make_unique<JobRunner>(*store_, hub_, workers, opts.run);
+  } else {
+    throw std::runtime_error("--executor: local or slurm (got " + opts.executor + ")");
+  }
+  // jobs still waiting (not handed to Slurm yet) run on this daemon's executor.
+  if (int n = store_->adopt_queued(runner_->name()); n > 0) {
+    spdlog::info("{} queued jobs of another executor now run on {}", n, runner_->name());
+  }
+  if (opts.executor == "local") {
+    for (const auto& id : store_->queued_ids("local")) runner_->enqueue(id);
+    if (auto n = store_->active_jobs("slurm").size(); n > 0) {
+      spdlog::warn("{} jobs run on Slurm; start magfiltd --executor slurm to follow them", n);
+    }
+  }
   // bounded queues: a flood of calls gets RESOURCE_EXHAUSTED instead of growing memory.
   submit_exec_ = std::make_unique<Executor>("submit", std::max(1, opts.submit_threads), 256);
   store_exec_ = std::make_unique<Executor>("store", std::max(1, opts.store_threads), 4096);
@@ -123,8 +138,10 @@ Daemon::Daemon(DaemonOptions opts) {
   if (auto* health = server_->GetHealthCheckService())
     health->SetServingStatus(v1::JobService::service_full_name(), true);
   runner_->start();
-  spdlog::info("magfiltd {} listening on port {} (db {}, {} workers)", build_version(), port_,
-               opts.db_path, workers);
+  spdlog::info("magfiltd {} listening on port {} (db {}, {})", build_version(), port_, opts.db_path,
+               opts.executor == "slurm"
+                   ? std::string("executor slurm")
+                   : "executor local, " + std::to_string(workers) + " workers");
 }
 
 Daemon::~Daemon() { shutdown(); }

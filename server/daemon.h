@@ -15,6 +15,7 @@
 #include "server/job_service.h"
 #include "server/job_store.h"
 #include "server/listen.h"
+#include "server/slurm_executor.h"
 
 namespace magfilt {
 
@@ -45,6 +46,9 @@ struct DaemonOptions {
   int64_t db_max_bytes = 0;
   // empty: the core (run_scene with the model compiled at submission); tests replace it.
   RunFn run;
+  // where jobs run: "local" (the worker pool) or "slurm" (job_executor.h).
+  std::string executor = "local";
+  SlurmOptions slurm;
 };
 
 class Daemon {
@@ -70,7 +74,7 @@ class Daemon {
   JobHub hub_;
   std::unique_ptr<Executor> submit_exec_;
   std::unique_ptr<Executor> store_exec_;
-  std::unique_ptr<JobRunner> runner_;
+  std::unique_ptr<JobExecutor> runner_;
   std::unique_ptr<JobServiceImpl> service_;
   std::unique_ptr<grpc::Server> server_;
   int port_ = 0;

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/run.h"
+#include "server/job_executor.h"
 #include "server/job_hub.h"
 #include "server/job_store.h"
 
@@ -27,27 +28,28 @@ struct Model;
 // core, given the model compiled at submission when there is one).
 using RunFn = std::function<RunOutcome(const v1::Scene&, RunSink&)>;
 
-class JobRunner {
+// the local executor (job_executor.h).
+class JobRunner : public JobExecutor {
  public:
   JobRunner(JobStore& store, JobHub& hub, int workers, RunFn run);
-  ~JobRunner();
+  ~JobRunner() override;
 
-  void start();
+  std::string name() const override { return "local"; }
+  void start() override;
   // the job's row is committed as QUEUED; opens its channel and queues it. model: the
   // scene compiled at submission, run as it is instead of compiling the scene again
   // (kept while the models held stay under kMaxPreparedBytes, else dropped).
   void enqueue(const std::string& id, std::shared_ptr<const Model> model = nullptr,
-               double model_bytes = 0);
+               double model_bytes = 0) override;
   // compiled models held for queued jobs, at most [bytes].
   static constexpr double kMaxPreparedBytes = 512.0 * 1024 * 1024;
 
-  enum class CancelResult { kDequeued, kSignalled, kNotActive };
   // a queued job is CANCELLED at once; a running one is told to stop (the core polls
   // RunSink::cancel_requested between steps).
-  CancelResult cancel(const std::string& id);
+  CancelResult cancel(const std::string& id) override;
 
   // stops the workers: running jobs are interrupted and go back to QUEUED.
-  void shutdown();
+  void shutdown() override;
 
   // sample batching of the store sink.
   static constexpr size_t kBatchSamples = 64;

@@ -16,8 +16,8 @@
 #include "core/run.h"
 #include "io/proto_json.h"
 #include "io/sha256.h"
-#include "version/version.h"
 #include "server/watch_reactor.h"
+#include "version/version.h"
 
 namespace magfilt {
 namespace {
@@ -27,6 +27,8 @@ using grpc::StatusCode;
 
 constexpr size_t kMaxDisplayName = 200;
 
+}  // namespace
+
 std::string new_job_id() {
   static std::mutex mu;
   static std::mt19937_64 rng{std::random_device{}()};
@@ -35,6 +37,8 @@ std::string new_job_id() {
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(rng()));
   return buf;
 }
+
+namespace {
 
 Status not_found(const std::string& id) {
   return Status(StatusCode::NOT_FOUND, "job " + id + " not found");
@@ -48,7 +52,7 @@ Status permission_denied(const Caller& who, const std::string& id, const std::st
 
 }  // namespace
 
-JobServiceImpl::JobServiceImpl(JobStore& store, JobHub& hub, JobRunner& runner, ServiceConfig cfg)
+JobServiceImpl::JobServiceImpl(JobStore& store, JobHub& hub, JobExecutor& runner, ServiceConfig cfg)
     : store_(store), hub_(hub), runner_(runner), cfg_(std::move(cfg)) {
   if (cfg_.limits.max_threads <= 0) {
     cfg_.limits.max_threads = std::max(1, int(std::thread::hardware_concurrency()));
@@ -56,8 +60,8 @@ JobServiceImpl::JobServiceImpl(JobStore& store, JobHub& hub, JobRunner& runner, 
 }
 
 template <typename F>
-grpc::ServerUnaryReactor* JobServiceImpl::unary(grpc::CallbackServerContext* ctx,
-                                                const char* what, Executor* exec, F body) {
+grpc::ServerUnaryReactor* JobServiceImpl::unary(grpc::CallbackServerContext* ctx, const char* what,
+                                                Executor* exec, F body) {
   auto* reactor = ctx->DefaultReactor();
   Caller who;
   Status st = cfg_.auth.authenticate(*ctx, &who);
@@ -96,8 +100,7 @@ grpc::ServerUnaryReactor* JobServiceImpl::unary(grpc::CallbackServerContext* ctx
   } else if (!exec->post(std::move(task))) {
     reactor->Finish(Status(StatusCode::RESOURCE_EXHAUSTED,
                            std::string("magfiltd is busy: ") + std::to_string(exec->queued()) +
-                               " calls wait for its " + exec->name() +
-                               " threads; retry shortly"));
+                               " calls wait for its " + exec->name() + " threads; retry shortly"));
   }
   return reactor;
 }
@@ -120,9 +123,9 @@ std::optional<v1::Job> JobServiceImpl::load(const std::string& id, bool with_sce
 
 Status JobServiceImpl::check_create(const v1::CreateJobRequest& req) {
   if (req.display_name().size() > kMaxDisplayName) {
-    return Status(StatusCode::INVALID_ARGUMENT,
-                  "display_name: at most 200 characters (got " +
-                      std::to_string(req.display_name().size()) + ")");
+    return Status(StatusCode::INVALID_ARGUMENT, "display_name: at most 200 characters (got " +
+                                                    std::to_string(req.display_name().size()) +
+                                                    ")");
   }
   if (!req.has_scene()) return Status(StatusCode::INVALID_ARGUMENT, "scene: required");
   auto errors = check_scene_fields(req.scene());
@@ -139,52 +142,67 @@ Status JobServiceImpl::check_create(const v1::CreateJobRequest& req) {
   return Status::OK;
 }
 
-Status JobServiceImpl::create(const Caller& who, const v1::CreateJobRequest& req,
-                              v1::Job* resp) {
-  // compiled once here (placement included); the worker runs this model.
-  std::shared_ptr<const Model> model;
+Status JobServiceImpl::admit(const v1::Scene& scene, std::shared_ptr<const Model>* model,
+                             ModelEstimate* est) {
   try {
-    model = std::make_shared<const Model>(compile(req.scene()));
+    *model = std::make_shared<const Model>(compile(scene));
   } catch (const CompileError& e) {
     return Status(StatusCode::INVALID_ARGUMENT, join_field_errors({e.field}));
   }
-  const ModelEstimate est = estimate_model(*model);
+  *est = estimate_model(**model);
   const ServiceLimits& lim = cfg_.limits;
   auto over = [](const std::string& field, const std::string& what, const std::string& limit) {
     return Status(StatusCode::INVALID_ARGUMENT,
                   field + ": " + what + " exceeds this daemon's limit of " + limit);
   };
-  if (lim.max_particles > 0 && model->n > lim.max_particles) {
-    return over("particles.count", std::to_string(model->n) + " particles",
+  const int64_t n = (*model)->n;
+  if (lim.max_particles > 0 && n > lim.max_particles) {
+    return over("particles.count", std::to_string(n) + " particles",
                 std::to_string(lim.max_particles) + " per job (magfiltd --max-particles)");
   }
-  if (lim.max_job_memory_bytes > 0 && est.memory_bytes > lim.max_job_memory_bytes) {
+  if (lim.max_job_memory_bytes > 0 && est->memory_bytes > lim.max_job_memory_bytes) {
     return over("particles.count",
-                fmt::format("estimated memory {:.0f} MiB", est.memory_bytes / 1048576.0),
+                fmt::format("estimated memory {:.0f} MiB", est->memory_bytes / 1048576.0),
                 fmt::format("{:.0f} MiB per job (magfiltd --max-job-memory-mib)",
                             lim.max_job_memory_bytes / 1048576.0));
   }
-  if (lim.max_particle_steps > 0 && est.particle_steps > lim.max_particle_steps) {
+  if (lim.max_particle_steps > 0 && est->particle_steps > lim.max_particle_steps) {
     return over("stop.end_time_s",
                 fmt::format("estimated work {:.3g} particle-steps ({} particles x {:.3g} steps)",
-                            est.particle_steps, model->n, est.steps),
+                            est->particle_steps, n, est->steps),
                 fmt::format("{:.3g} particle-steps per job (magfiltd --max-particle-steps)",
                             lim.max_particle_steps));
   }
-  std::string scene_json = io::canonical_json(req.scene());
+  return Status::OK;
+}
+
+v1::Job JobServiceImpl::new_job(const Caller& who, const v1::Scene& scene,
+                                const std::string& display_name, const std::string& scene_json) {
   v1::Job job;
   job.set_id(new_job_id());
   job.set_name("jobs/" + job.id());
-  job.set_display_name(req.display_name().empty() ? req.scene().name() : req.display_name());
+  job.set_display_name(display_name.empty() ? scene.name() : display_name);
   job.set_state(v1::QUEUED);
-  *job.mutable_scene() = req.scene();
   job.set_scene_hash(io::sha256_hex(scene_json));
   *job.mutable_create_time() = google::protobuf::util::TimeUtil::MicrosecondsToTimestamp(now_us());
   job.set_code_version(build_version());
   job.set_owner(who.user);
+  job.set_executor(runner_.name());
+  return job;
+}
+
+Status JobServiceImpl::create(const Caller& who, const v1::CreateJobRequest& req, v1::Job* resp) {
+  // compiled once here (placement included); the worker runs this model.
+  std::shared_ptr<const Model> model;
+  ModelEstimate est;
+  if (Status st = admit(req.scene(), &model, &est); !st.ok()) return st;
+  const ServiceLimits& lim = cfg_.limits;
+  std::string scene_json = io::canonical_json(req.scene());
+  v1::Job job = new_job(who, req.scene(), req.display_name(), scene_json);
+  *job.mutable_scene() = req.scene();
   // committed before the reply: an accepted job survives a crash right after.
-  std::string full = store_.insert_job_bounded(job, scene_json, lim.max_queued,
-                                               lim.max_queued_per_user);
+  std::string full =
+      store_.insert_job_bounded(job, scene_json, lim.max_queued, lim.max_queued_per_user);
   if (!full.empty()) {
     spdlog::warn("CreateJob by {}: {}", who.who(), full);
     return Status(StatusCode::RESOURCE_EXHAUSTED, full);
@@ -223,14 +241,14 @@ Status JobServiceImpl::list(const v1::ListJobsRequest& req, v1::ListJobsResponse
                     "page_token: not a token from a previous ListJobs response");
     }
   }
-  auto page = store_.list_jobs(req.page_size() == 0 ? 50 : req.page_size(), before, req.state());
+  auto page = store_.list_jobs(req.page_size() == 0 ? 50 : req.page_size(), before, req.state(),
+                               req.study_id());
   for (auto& j : page.jobs) *resp->add_jobs() = std::move(j);
   if (page.next_key) resp->set_next_page_token(std::to_string(page.next_key));
   return Status::OK;
 }
 
-Status JobServiceImpl::cancel(const Caller& who, const v1::CancelJobRequest& req,
-                              v1::Job* resp) {
+Status JobServiceImpl::cancel(const Caller& who, const v1::CancelJobRequest& req, v1::Job* resp) {
   std::string id = job_id_from(req.id());
   if (id.empty()) return Status(StatusCode::INVALID_ARGUMENT, "id: required");
   auto job = store_.get_job(id, {.scene = false, .result = false, .latest = false});
@@ -274,8 +292,8 @@ Status JobServiceImpl::samples(const v1::ListSamplesRequest& req, v1::ListSample
   std::string id = job_id_from(req.id());
   if (id.empty()) return Status(StatusCode::INVALID_ARGUMENT, "id: required");
   if (req.page_size() < 0 || req.page_size() > 100000) {
-    return Status(StatusCode::INVALID_ARGUMENT,
-                  "page_size: must be in [0, 100000] (got " + std::to_string(req.page_size()) + ")");
+    return Status(StatusCode::INVALID_ARGUMENT, "page_size: must be in [0, 100000] (got " +
+                                                    std::to_string(req.page_size()) + ")");
   }
   if (req.from_seq() < 0) {
     return Status(StatusCode::INVALID_ARGUMENT,
@@ -354,6 +372,34 @@ grpc::ServerUnaryReactor* JobServiceImpl::CreateJob(grpc::CallbackServerContext*
                [this, req, resp](const Caller& who) { return create(who, *req, resp); });
 }
 
+grpc::ServerUnaryReactor* JobServiceImpl::CreateStudy(grpc::CallbackServerContext* ctx,
+                                                      const v1::CreateStudyRequest* req,
+                                                      v1::Study* resp) {
+  return unary(ctx, "CreateStudy", cfg_.submit,
+               [this, req, resp](const Caller& who) { return create_study(who, *req, resp); });
+}
+
+grpc::ServerUnaryReactor* JobServiceImpl::GetStudy(grpc::CallbackServerContext* ctx,
+                                                   const v1::GetStudyRequest* req,
+                                                   v1::Study* resp) {
+  return unary(ctx, "GetStudy", cfg_.store, [this, req, resp](const Caller&) {
+    std::string id = req->id();
+    if (id.rfind("studies/", 0) == 0) id = id.substr(8);
+    if (id.empty()) return Status(StatusCode::INVALID_ARGUMENT, "id: required");
+    auto s = store_.get_study(id);
+    if (!s) return Status(StatusCode::NOT_FOUND, "study " + id + " not found");
+    *resp = std::move(*s);
+    return Status::OK;
+  });
+}
+
+grpc::ServerUnaryReactor* JobServiceImpl::ImportJob(grpc::CallbackServerContext* ctx,
+                                                    const v1::ImportJobRequest* req,
+                                                    v1::Job* resp) {
+  return unary(ctx, "ImportJob", cfg_.submit,
+               [this, req, resp](const Caller& who) { return import_job(who, *req, resp); });
+}
+
 grpc::ServerUnaryReactor* JobServiceImpl::GetJob(grpc::CallbackServerContext* ctx,
                                                  const v1::GetJobRequest* req, v1::Job* resp) {
   return unary(ctx, "GetJob", cfg_.store,
@@ -415,9 +461,9 @@ grpc::ServerWriteReactor<v1::WatchJobEvent>* JobServiceImpl::WatchJob(
   std::string id = job_id_from(req->id());
   if (id.empty()) return new FailedWatch(Status(StatusCode::INVALID_ARGUMENT, "id: required"));
   if (req->from_seq() < 0) {
-    return new FailedWatch(Status(StatusCode::INVALID_ARGUMENT,
-                                  "from_seq: must be >= 0 (got " +
-                                      std::to_string(req->from_seq()) + ")"));
+    return new FailedWatch(
+        Status(StatusCode::INVALID_ARGUMENT,
+               "from_seq: must be >= 0 (got " + std::to_string(req->from_seq()) + ")"));
   }
   spdlog::debug("job {}: watch by {}", id, who.who());
   // the job is read on the store executor, not here.

@@ -1,6 +1,6 @@
 // job_service.h: the magfilt.v1.JobService on the gRPC callback API. The callback threads
 // only authenticate, check request fields and post the rest (compile, limits, SQLite) to
-// executors; simulations run on the JobRunner.
+// executors; simulations run on the JobExecutor (the local worker pool or Slurm).
 #pragma once
 
 #include <grpcpp/grpcpp.h>
@@ -10,9 +10,12 @@
 #include "magfilt/v1/service.grpc.pb.h"
 #include "server/auth.h"
 #include "server/executor.h"
+#include "server/job_executor.h"
 #include "server/job_hub.h"
 #include "server/job_runner.h"
 #include "server/job_store.h"
+
+#include "core/estimate.h"
 
 namespace magfilt {
 
@@ -44,7 +47,7 @@ struct ServiceConfig {
 
 class JobServiceImpl final : public v1::JobService::CallbackService {
  public:
-  JobServiceImpl(JobStore& store, JobHub& hub, JobRunner& runner, ServiceConfig cfg = {});
+  JobServiceImpl(JobStore& store, JobHub& hub, JobExecutor& runner, ServiceConfig cfg = {});
 
   // new calls get UNAVAILABLE ("shutting down; reconnect") from now on.
   void stop_accepting() { stopping_ = true; }
@@ -70,6 +73,17 @@ class JobServiceImpl final : public v1::JobService::CallbackService {
                                           const v1::ListParticlesRequest* req,
                                           v1::ListParticlesResponse* resp) override;
 
+  grpc::ServerUnaryReactor* CreateStudy(grpc::CallbackServerContext* ctx,
+                                        const v1::CreateStudyRequest* req,
+                                        v1::Study* resp) override;
+  grpc::ServerUnaryReactor* GetStudy(grpc::CallbackServerContext* ctx,
+                                     const v1::GetStudyRequest* req, v1::Study* resp) override;
+  grpc::ServerUnaryReactor* ImportJob(grpc::CallbackServerContext* ctx,
+                                      const v1::ImportJobRequest* req, v1::Job* resp) override;
+
+  // jobs of one study at most.
+  static constexpr int kMaxStudyJobs = 1000;
+
   // particles in one ListParticles page at most (76 encoded bytes each at worst, so a
   // page stays under gRPC's default 4 MiB receive limit).
   static constexpr int kMaxParticlesPerPage = 50000;
@@ -83,6 +97,15 @@ class JobServiceImpl final : public v1::JobService::CallbackService {
   template <typename F>
   grpc::ServerUnaryReactor* unary(grpc::CallbackServerContext* ctx, const char* what,
                                   Executor* exec, F body);
+  // compile and the per-job limits on the compiled model (shared by jobs and studies).
+  grpc::Status admit(const v1::Scene& scene, std::shared_ptr<const Model>* model,
+                     ModelEstimate* est);
+  // a new job row as CreateJob makes it (id, names, hash, times, owner, executor).
+  v1::Job new_job(const Caller& who, const v1::Scene& scene, const std::string& display_name,
+                  const std::string& scene_json);
+  // job_service_studies.cc
+  grpc::Status create_study(const Caller& who, const v1::CreateStudyRequest& req, v1::Study* resp);
+  grpc::Status import_job(const Caller& who, const v1::ImportJobRequest& req, v1::Job* resp);
   grpc::Status get(const v1::GetJobRequest& req, v1::Job* resp);
   grpc::Status list(const v1::ListJobsRequest& req, v1::ListJobsResponse* resp);
   grpc::Status cancel(const Caller& who, const v1::CancelJobRequest& req, v1::Job* resp);
@@ -94,10 +117,13 @@ class JobServiceImpl final : public v1::JobService::CallbackService {
 
   JobStore& store_;
   JobHub& hub_;
-  JobRunner& runner_;
+  JobExecutor& runner_;
   ServiceConfig cfg_;
   std::atomic<bool> stopping_{false};
 };
+
+// a fresh random 16-hex-digit id (jobs and studies).
+std::string new_job_id();
 
 // "jobs/0123456789abcdef" or "0123456789abcdef" -> the id ("" when empty).
 std::string job_id_from(const std::string& name);

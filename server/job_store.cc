@@ -2,6 +2,7 @@
 #include "server/job_store.h"
 
 #include <chrono>
+#include <map>
 
 #include <google/protobuf/util/time_util.h>
 
@@ -15,10 +16,6 @@ namespace magfilt {
 namespace {
 
 using google::protobuf::util::TimeUtil;
-
-constexpr const char* kJobCols =
-    "n, id, display_name, state, scene_json, scene_hash, create_us, start_us, end_us, error, "
-    "code_version, owner";
 
 google::protobuf::Timestamp ts(int64_t us) { return TimeUtil::MicrosecondsToTimestamp(us); }
 
@@ -129,19 +126,25 @@ int JobStore::schema_version() {
 
 void JobStore::recover_interrupted() {
   db::Tx tx(db_);
-  auto& sel = db_.prepare("SELECT id FROM jobs WHERE state = ?1 ORDER BY n");
+  // Slurm jobs keep running while the daemon is down: the Slurm executor re-attaches
+  // to them (slurm_executor.h); only the daemon's own workers' jobs were interrupted.
+  auto& sel =
+      db_.prepare("SELECT id FROM jobs WHERE state = ?1 AND executor <> 'slurm' ORDER BY n");
   sel.bind(1, int64_t(v1::RUNNING));
   while (sel.step()) recovered_.push_back(sel.col_text(0));
   sel.reset();
   // a requested cancel wins over re-running.
   auto& cancel = db_.prepare(
-      "UPDATE jobs SET state = ?1, end_us = ?2 WHERE state = ?3 AND cancel_requested = 1");
+      "UPDATE jobs SET state = ?1, end_us = ?2 WHERE state = ?3 AND cancel_requested = 1 "
+      "AND executor <> 'slurm'");
   cancel.bind(1, int64_t(v1::CANCELLED)).bind(2, now_us()).bind(3, int64_t(v1::RUNNING)).run();
   auto& del = db_.prepare(
-      "DELETE FROM samples WHERE job_id IN (SELECT id FROM jobs WHERE state = ?1)");
+      "DELETE FROM samples WHERE job_id IN (SELECT id FROM jobs WHERE state = ?1 AND "
+      "executor <> 'slurm')");
   del.bind(1, int64_t(v1::RUNNING)).run();
-  auto& requeue =
-      db_.prepare("UPDATE jobs SET state = ?1, start_us = NULL WHERE state = ?2");
+  auto& requeue = db_.prepare(
+      "UPDATE jobs SET state = ?1, start_us = NULL WHERE state = ?2 AND "
+      "executor <> 'slurm'");
   requeue.bind(1, int64_t(v1::QUEUED)).bind(2, int64_t(v1::RUNNING)).run();
   tx.commit();
 }
@@ -158,13 +161,7 @@ std::string JobStore::insert_job_bounded(const v1::Job& job, const std::string& 
   std::lock_guard lk(mu_);
   db::Tx tx(db_);
   auto count = [&](bool of_owner) {
-    auto& st = db_.prepare(of_owner ? "SELECT COUNT(*) FROM jobs WHERE state = ?1 AND owner = ?2"
-                                    : "SELECT COUNT(*) FROM jobs WHERE state = ?1");
-    st.bind(1, int64_t(v1::QUEUED));
-    if (of_owner) st.bind(2, job.owner());
-    int64_t n = st.step() ? st.col_int(0) : 0;
-    st.reset();
-    return n;
+    return count_queued_locked(of_owner ? &job.owner() : nullptr);
   };
   if (max_total > 0) {
     if (int64_t n = count(false); n >= max_total) {
@@ -175,9 +172,8 @@ std::string JobStore::insert_job_bounded(const v1::Job& job, const std::string& 
   if (max_per_user > 0) {
     if (int64_t n = count(true); n >= max_per_user) {
       return "your queue is full: " + std::to_string(n) + " jobs of " +
-             (job.owner().empty() ? std::string("anonymous") : job.owner()) +
-             " queued, at most " + std::to_string(max_per_user) +
-             " per user (magfiltd --max-queued-per-user)";
+             (job.owner().empty() ? std::string("anonymous") : job.owner()) + " queued, at most " +
+             std::to_string(max_per_user) + " per user (magfiltd --max-queued-per-user)";
     }
   }
   insert_locked(job, scene_json);
@@ -185,10 +181,29 @@ std::string JobStore::insert_job_bounded(const v1::Job& job, const std::string& 
   return "";
 }
 
+int64_t JobStore::count_queued_locked(const std::string* owner) {
+  auto& st = db_.prepare(owner ? "SELECT COUNT(*) FROM jobs WHERE state = ?1 AND owner = ?2"
+                               : "SELECT COUNT(*) FROM jobs WHERE state = ?1");
+  st.bind(1, int64_t(v1::QUEUED));
+  if (owner) st.bind(2, *owner);
+  int64_t n = st.step() ? st.col_int(0) : 0;
+  st.reset();
+  return n;
+}
+
+static std::string labels_text(const v1::Job& job) {
+  // one "PATH=VALUE" line per label, in key order (the map is sorted).
+  std::map<std::string, std::string> sorted(job.labels().begin(), job.labels().end());
+  std::string t;
+  for (const auto& [k, v] : sorted) t += k + "=" + v + "\n";
+  return t;
+}
+
 void JobStore::insert_locked(const v1::Job& job, const std::string& scene_json) {
   auto& st = db_.prepare(
       "INSERT INTO jobs (id, display_name, state, scene_json, scene_hash, create_us, "
-      "code_version, owner) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+      "code_version, owner, executor, study_id, labels) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, "
+      "?8, ?9, ?10, ?11)");
   st.bind(1, job.id())
       .bind(2, job.display_name())
       .bind(3, int64_t(v1::QUEUED))
@@ -197,6 +212,9 @@ void JobStore::insert_locked(const v1::Job& job, const std::string& scene_json) 
       .bind(6, TimeUtil::TimestampToMicroseconds(job.create_time()))
       .bind(7, job.code_version())
       .bind(8, job.owner())
+      .bind(9, job.executor().empty() ? std::string("local") : job.executor())
+      .bind(10, job.study_id())
+      .bind(11, labels_text(job))
       .run();
 }
 
@@ -214,12 +232,26 @@ v1::Job JobStore::job_from_row(db::Stmt& st, const GetOptions& opts) {
   job.set_error(st.col_text(9));
   job.set_code_version(st.col_text(10));
   job.set_owner(st.col_text(11));
+  job.set_executor(st.col_text(12));
+  job.set_slurm_job_id(st.col_text(13));
+  job.set_node(st.col_text(14));
+  job.set_study_id(st.col_text(15));
+  std::string labels = st.col_text(16);
+  for (size_t a = 0; a < labels.size();) {
+    size_t nl = labels.find('\n', a);
+    if (nl == std::string::npos) nl = labels.size();
+    std::string line = labels.substr(a, nl - a);
+    if (auto eq = line.find('='); eq != std::string::npos) {
+      (*job.mutable_labels())[line.substr(0, eq)] = line.substr(eq + 1);
+    }
+    a = nl + 1;
+  }
   return job;
 }
 
 std::optional<v1::Sample> JobStore::latest_sample_locked(db::Db& db, const std::string& id) {
   auto& st = db.prepare(std::string("SELECT ") + sample_cols() +
-                         " FROM samples WHERE job_id = ?1 ORDER BY seq DESC LIMIT 1");
+                        " FROM samples WHERE job_id = ?1 ORDER BY seq DESC LIMIT 1");
   st.bind(1, id);
   std::optional<v1::Sample> out;
   if (st.step()) out = sample_from_row(st);
@@ -252,13 +284,15 @@ std::optional<v1::Job> JobStore::get_job(const std::string& id, GetOptions opts)
   return job;
 }
 
-JobStore::Page JobStore::list_jobs(int page_size, int64_t before_key, v1::JobState filter) {
+JobStore::Page JobStore::list_jobs(int page_size, int64_t before_key, v1::JobState filter,
+                                   const std::string& study_id) {
   auto r = reader();
   auto& st = r->prepare(std::string("SELECT ") + kJobCols +
-                         " FROM jobs WHERE (?1 = 0 OR n < ?1) AND (?2 = 0 OR state = ?2) "
-                         "ORDER BY n DESC LIMIT ?3");
+                        " FROM jobs WHERE (?1 = 0 OR n < ?1) AND (?2 = 0 OR state = ?2) "
+                        "AND (?4 = '' OR study_id = ?4) ORDER BY n DESC LIMIT ?3");
   // one extra row tells whether there is a next page.
   st.bind(1, before_key).bind(2, int64_t(filter)).bind(3, int64_t(page_size) + 1);
+  st.bind(4, study_id);
   Page page;
   std::vector<int64_t> keys;
   GetOptions opts{.scene = false, .result = false, .latest = false};
@@ -277,10 +311,11 @@ JobStore::Page JobStore::list_jobs(int page_size, int64_t before_key, v1::JobSta
   return page;
 }
 
-std::vector<std::string> JobStore::queued_ids() {
+std::vector<std::string> JobStore::queued_ids(const std::string& executor) {
   auto r = reader();
-  auto& st = r->prepare("SELECT id FROM jobs WHERE state = ?1 ORDER BY n");
-  st.bind(1, int64_t(v1::QUEUED));
+  auto& st =
+      r->prepare("SELECT id FROM jobs WHERE state = ?1 AND (?2 = '' OR executor = ?2) ORDER BY n");
+  st.bind(1, int64_t(v1::QUEUED)).bind(2, executor);
   std::vector<std::string> ids;
   while (st.step()) ids.push_back(st.col_text(0));
   st.reset();
@@ -350,6 +385,12 @@ void JobStore::finish_job(const std::string& id, v1::JobState state, const std::
         .bind(2, io::to_json(*result, false))
         .run();
   }
+  insert_particles_locked(id, particles);
+  tx.commit();
+}
+
+void JobStore::insert_particles_locked(const std::string& id,
+                                       const std::vector<v1::Particle>& particles) {
   auto& del = db_.prepare("DELETE FROM particles WHERE job_id = ?1");
   del.bind(1, id).run();
   auto& ins = db_.prepare("INSERT INTO particles (job_id, " + particle_cols() + ") VALUES (?1, " +
@@ -360,13 +401,18 @@ void JobStore::finish_job(const std::string& id, v1::JobState state, const std::
     db::bind_record(ins, 2, p);
     ins.run();
   }
-  tx.commit();
 }
 
 void JobStore::append_samples(const std::string& id, const std::vector<v1::Sample>& samples) {
   if (samples.empty()) return;
   std::lock_guard lk(mu_);
   db::Tx tx(db_);
+  append_samples_locked(id, samples);
+  tx.commit();
+}
+
+void JobStore::append_samples_locked(const std::string& id,
+                                     const std::vector<v1::Sample>& samples) {
   auto& st = db_.prepare("INSERT OR REPLACE INTO samples (job_id, " + sample_cols() +
                          ") VALUES (?1, " + db::placeholders(*v1::Sample::descriptor(), 2) + ")");
   for (const auto& s : samples) {
@@ -375,13 +421,12 @@ void JobStore::append_samples(const std::string& id, const std::vector<v1::Sampl
     db::bind_record(st, 2, s);
     st.run();
   }
-  tx.commit();
 }
 
 std::vector<v1::Sample> JobStore::samples(const std::string& id, int64_t from_seq, int limit) {
   auto r = reader();
   auto& st = r->prepare(std::string("SELECT ") + sample_cols() +
-                         " FROM samples WHERE job_id = ?1 AND seq >= ?2 ORDER BY seq LIMIT ?3");
+                        " FROM samples WHERE job_id = ?1 AND seq >= ?2 ORDER BY seq LIMIT ?3");
   st.bind(1, id).bind(2, from_seq).bind(3, int64_t(limit));
   std::vector<v1::Sample> out;
   while (st.step()) out.push_back(sample_from_row(st));
@@ -400,8 +445,8 @@ int64_t JobStore::max_seq(const std::string& id) {
 
 std::vector<v1::Particle> JobStore::particles(const std::string& id) {
   auto r = reader();
-  auto& st = r->prepare("SELECT " + particle_cols() +
-                        " FROM particles WHERE job_id = ?1 ORDER BY id");
+  auto& st =
+      r->prepare("SELECT " + particle_cols() + " FROM particles WHERE job_id = ?1 ORDER BY id");
   st.bind(1, id);
   std::vector<v1::Particle> out;
   while (st.step()) db::read_record(st, 0, &out.emplace_back());

@@ -12,6 +12,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "magfilt/v1/job.pb.h"
@@ -21,7 +22,7 @@ namespace magfilt {
 
 class JobStore {
  public:
-  static constexpr int kSchemaVersion = 2;
+  static constexpr int kSchemaVersion = 3;
 
   // opens or creates the database, migrates it to kSchemaVersion and re-queues the jobs a
   // dead daemon left RUNNING (CANCELLED instead when a cancel had been requested).
@@ -57,10 +58,47 @@ class JobStore {
     std::vector<v1::Job> jobs;
     int64_t next_key = 0;
   };
-  Page list_jobs(int page_size, int64_t before_key, v1::JobState filter);
+  // study_id: only that study's jobs ("" for all).
+  Page list_jobs(int page_size, int64_t before_key, v1::JobState filter,
+                 const std::string& study_id = "");
 
-  // QUEUED job ids, oldest first (the run queue after a restart).
-  std::vector<std::string> queued_ids();
+  // QUEUED job ids, oldest first (the run queue after a restart); executor: only that
+  // executor's ("" for all).
+  std::vector<std::string> queued_ids(const std::string& executor = "");
+
+  // --- executors (job_store_executors.cc) ---
+  // QUEUED jobs not yet handed to Slurm (no slurm_job_id) move to `executor`, so that a
+  // daemon restarted with another --executor runs what is still waiting. Returns how many.
+  int adopt_queued(const std::string& executor);
+  // QUEUED and RUNNING jobs of an executor, oldest first, without scene and result.
+  std::vector<v1::Job> active_jobs(const std::string& executor);
+  // the Slurm id of a QUEUED job (false when it is no longer QUEUED).
+  bool set_slurm_id(const std::string& id, const std::string& slurm_job_id);
+  // QUEUED -> RUNNING on `node`, keeping the samples already imported (a job that runs
+  // elsewhere writes them before the daemon sees it start).
+  bool mark_started(const std::string& id, int64_t start_us, const std::string& node);
+  // the node of a QUEUED or RUNNING job.
+  void set_node(const std::string& id, const std::string& node);
+  // QUEUED or RUNNING: remember that the user cancelled the job (a restart then does not
+  // run it again, and its end in Slurm reads as CANCELLED, not FAILED).
+  bool request_cancel_active(const std::string& id);
+  bool cancel_requested(const std::string& id);
+
+  // --- studies and imports (job_store_studies.cc) ---
+  // the study and its QUEUED jobs (each with study_id, labels, executor set) in one
+  // transaction, unless the queue bounds refuse them (as insert_job_bounded; "" when
+  // inserted, else which bound).
+  std::string insert_study(const v1::Study& study,
+                           const std::vector<std::pair<v1::Job, std::string>>& jobs,
+                           int64_t max_total, int64_t max_per_user);
+  // with job_ids in combination order.
+  std::optional<v1::Study> get_study(const std::string& id);
+  void set_study_array(const std::string& study_id, const std::string& slurm_array_id);
+  // a finished run made elsewhere, with its samples, result and particles, in one
+  // transaction. job: as for insert_job plus executor, node, state, error, start and end.
+  void insert_finished(const v1::Job& job, const std::string& scene_json,
+                       const std::vector<v1::Sample>& samples, const v1::Result* result,
+                       const std::vector<v1::Particle>& particles);
 
   // state transitions; each is conditional on the current state and returns false when
   // the job was not in it (so concurrent cancel/start/delete cannot both win).
@@ -96,8 +134,15 @@ class JobStore {
   DeleteOutcome delete_job(const std::string& id, v1::JobState* state_out);
 
  private:
+  // the jobs columns job_from_row reads, in its order.
+  static constexpr const char* kJobCols =
+      "n, id, display_name, state, scene_json, scene_hash, create_us, start_us, end_us, "
+      "error, code_version, owner, executor, slurm_job_id, node, study_id, labels";
   void migrate();
   void insert_locked(const v1::Job& job, const std::string& scene_json);
+  int64_t count_queued_locked(const std::string* owner);
+  void append_samples_locked(const std::string& id, const std::vector<v1::Sample>& samples);
+  void insert_particles_locked(const std::string& id, const std::vector<v1::Particle>& particles);
   void recover_interrupted();
   v1::Job job_from_row(db::Stmt& st, const GetOptions& opts);
   std::optional<v1::Sample> latest_sample_locked(db::Db& db, const std::string& id);

@@ -122,6 +122,51 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->group(lim);
 
+  auto* ex = "Executor (where jobs run)";
+  app.add_option("--executor", opts.executor,
+                 "local: the worker pool; slurm: one sbatch per job, one sbatch --array per "
+                 "study (docs/scaling.md)")
+      ->check(CLI::IsMember({"local", "slurm"}))
+      ->capture_default_str()
+      ->group(ex);
+  app.add_option("--slurm-workdir", opts.slurm.workdir,
+                 "work directory on a path the Slurm nodes share (jobs/ID/ and studies/ID/ "
+                 "under it); required with --executor slurm")
+      ->group(ex);
+  app.add_option("--slurm-sim", opts.slurm.sim_path,
+                 "magfilt-sim as the nodes run it (default: the one beside magfiltd)")
+      ->group(ex);
+  app.add_option("--slurm-partition", opts.slurm.partition, "sbatch --partition")->group(ex);
+  app.add_option("--slurm-account", opts.slurm.account, "sbatch --account")->group(ex);
+  app.add_option("--slurm-sbatch-arg", opts.slurm.sbatch_args,
+                 "further sbatch option, one argument each, repeatable (e.g. --qos=normal)")
+      ->group(ex);
+  app.add_option("--slurm-array-throttle", opts.slurm.array_throttle,
+                 "at most this many tasks of a study run at once (--array=0-N%T; 0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str()
+      ->group(ex);
+  app.add_option("--slurm-poll-s", opts.slurm.poll_s,
+                 "seconds between polls of squeue and the jobs' samples files")
+      ->check(CLI::Range(0.05, 600.0))
+      ->capture_default_str()
+      ->group(ex);
+  app.add_option("--slurm-time-factor", opts.slurm.time_factor,
+                 "sbatch --time = factor x the scene's estimated run time")
+      ->check(CLI::Range(1.0, 1000.0))
+      ->capture_default_str()
+      ->group(ex);
+  app.add_option("--slurm-time-min", opts.slurm.time_min_minutes,
+                 "smallest sbatch --time [minutes]")
+      ->check(CLI::Range(1, 525600))
+      ->capture_default_str()
+      ->group(ex);
+  app.add_option("--slurm-particle-step-s", opts.slurm.particle_step_s,
+                 "cost of one particle-step on one thread of a node [s], for --time")
+      ->check(CLI::Range(1e-12, 1.0))
+      ->capture_default_str()
+      ->group(ex);
+
   bool print_config = false;
   app.add_flag("--print-config", print_config,
                "print every option with its value and description as TOML (a config file "

@@ -63,6 +63,27 @@ CREATE TABLE particles (
 ALTER TABLE jobs ADD COLUMN owner TEXT NOT NULL DEFAULT '';
 CREATE INDEX jobs_owner_state ON jobs(owner, state);
 )sql",
+      // 2 -> 3: where a job runs (executor, Slurm job id, node), studies and their jobs'
+      // labels (the varied values, one "PATH=VALUE" line each).
+      R"sql(
+ALTER TABLE jobs ADD COLUMN executor TEXT NOT NULL DEFAULT 'local';
+ALTER TABLE jobs ADD COLUMN slurm_job_id TEXT NOT NULL DEFAULT '';
+ALTER TABLE jobs ADD COLUMN node TEXT NOT NULL DEFAULT '';
+ALTER TABLE jobs ADD COLUMN study_id TEXT NOT NULL DEFAULT '';
+ALTER TABLE jobs ADD COLUMN labels TEXT NOT NULL DEFAULT '';
+CREATE INDEX jobs_study ON jobs(study_id, n);
+CREATE INDEX jobs_executor_state ON jobs(executor, state);
+CREATE TABLE studies (
+  n INTEGER PRIMARY KEY AUTOINCREMENT,
+  id TEXT NOT NULL UNIQUE,
+  display_name TEXT NOT NULL,
+  create_us INTEGER NOT NULL,
+  owner TEXT NOT NULL DEFAULT '',
+  parameters_json TEXT NOT NULL,
+  executor TEXT NOT NULL,
+  slurm_array_id TEXT NOT NULL DEFAULT ''
+);
+)sql",
   };
   return steps;
 }
