@@ -19,3 +19,10 @@ add_test(NAME e2e.deploy_check
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy_check.sh $<TARGET_FILE_DIR:magfiltd>
                  ${E2E_SCENE} ${PROJECT_SOURCE_DIR}/deploy)
 set_tests_properties(e2e.deploy_check PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+# Slurm executor on the single-node cluster of deploy/slurm-local.sh (installs and starts
+# it when missing; fails with the reason when it cannot).
+add_test(NAME e2e.slurm
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm.sh $<TARGET_FILE_DIR:magfiltd>
+                 ${E2E_SCENE} ${PROJECT_SOURCE_DIR}/deploy)
+set_tests_properties(e2e.slurm PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
