@@ -198,8 +198,8 @@ TEST_F(SlurmExecutorTest, TimeoutNodeFailAndOutsideCancelEndFailedWithSlurmsReas
     ex_->poll_once();
     ASSERT_EQ(job(id).state(), v1::RUNNING);
     squeue("");
-    write(fake_ + "/scontrol_" + sid, "JobId=" + sid + " JobState=" + c.state +
-                                          " Reason=" + c.reason + " ExitCode=0:15\n");
+    write(fake_ + "/scontrol_" + sid,
+          "JobId=" + sid + " JobState=" + c.state + " Reason=" + c.reason + " ExitCode=0:15\n");
     ex_->poll_once();
     auto j = job(id);
     EXPECT_EQ(j.state(), v1::FAILED) << c.state;
@@ -359,8 +359,7 @@ TEST_F(SlurmExecutorTest, ImportsALargeSamplesFileOnceAndPrintsItsCost) {
   EXPECT_EQ(store_->max_seq(id), kN);
   EXPECT_EQ(store_->samples(id, 1, kN + 1).size(), size_t(kN));
   // a measurement for docs/scaling.md, not a check.
-  std::printf("import overhead: %d samples in %.3f s, %.2f us per sample\n", kN, s,
-              s / kN * 1e6);
+  std::printf("import overhead: %d samples in %.3f s, %.2f us per sample\n", kN, s, s / kN * 1e6);
 }
 
 }  // namespace
