@@ -198,6 +198,11 @@ void SlurmExecutor::submit(Pending p) {
   for (const auto& id : p.ids) {
     auto job = store_.get_job(id, {.scene = true, .result = false, .latest = false});
     if (!job || job->state() != v1::QUEUED) continue;
+    if (store_.cancel_requested(id)) {
+      // cancelled while its submission was on the way: it never reaches Slurm.
+      if (store_.cancel_if_queued(id, now_us())) publish(id, true);
+      continue;
+    }
     std::string dir = opts_.workdir + "/jobs/" + id;
     try {
       fs::create_directories(dir);
@@ -306,8 +311,16 @@ void SlurmExecutor::poll_once() {
     std::lock_guard lk(mu_);
     todo.swap(pending_);
     cancels.swap(cancels_);
+    // being submitted: a cancel now is remembered in the store and sent as scancel in
+    // the next round (or stops the submission, see submit()).
+    for (const auto& p : todo) active_.insert(p.ids.begin(), p.ids.end());
   }
   for (auto& p : todo) submit(std::move(p));
+  if (!todo.empty()) {
+    std::lock_guard lk(mu_);
+    active_.clear();
+    for (const auto& [id, t] : tracked_) active_.insert(id);
+  }
   for (const auto& id : cancels) {
     auto it = tracked_.find(id);
     if (it == tracked_.end()) continue;

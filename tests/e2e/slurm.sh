@@ -77,10 +77,21 @@ echo "killed magfiltd while $a and ${sj[0]} run"
 # the same scenes here, for the comparison (meanwhile Slurm runs on without a daemon).
 "$BIN/magfilt-sim" "$SCENE" --set stop.end_time_s=5 --out "$WORK/local-a" 2>/dev/null ||
   fail "local magfilt-sim failed"
+# the first study task ends while no daemon runs: the restart imports it from its directory.
+for _ in $(seq 1 600); do
+  squeue -h -j "$s0" 2>/dev/null | grep -q . || break
+  sleep 0.1
+done
+squeue -h -j "$s0" 2>/dev/null | grep -q . && fail "Slurm job $s0 still runs after 60 s"
 start_daemon "127.0.0.1:$PORT" "$WORK/daemon2.log" --executor slurm --slurm-workdir "$SLURM_DIR" \
   --slurm-poll-s 0.3 --slurm-array-throttle 2 --slurm-time-min 5
 grep -q "re-attached to Slurm job" "$WORK/daemon2.log" || fail "the restarted daemon did not re-attach"
 if grep -q "sbatch" "$WORK/daemon2.log"; then fail "the restarted daemon submitted again"; fi
+
+wait_state "${sj[0]}" SUCCEEDED 30
+grep -q "job ${sj[0]}: re-attached to Slurm job $s0" "$WORK/daemon2.log" ||
+  fail "${sj[0]} was not re-attached"
+echo "job ${sj[0]} ended while the daemon was down; imported after the restart"
 
 # a job that fails inside Slurm: scancel from outside magfilt.
 f=$(mf submit "$SCENE" --set stop.end_time_s=100 --name outside-cancel)
