@@ -106,6 +106,7 @@ void SlurmExecutor::enqueue(const std::string& id, std::shared_ptr<const Model> 
   {
     std::lock_guard lk(mu_);
     pending_.push_back(std::move(p));
+    wake_ = true;
   }
   cv_.notify_one();
 }
@@ -119,6 +120,7 @@ void SlurmExecutor::enqueue_study(const std::string& study_id,
   {
     std::lock_guard lk(mu_);
     pending_.push_back(std::move(p));
+    wake_ = true;
   }
   cv_.notify_one();
 }
@@ -139,6 +141,7 @@ JobExecutor::CancelResult SlurmExecutor::cancel(const std::string& id) {
     }
     if (!active_.count(id)) return CancelResult::kNotActive;
     cancels_.insert(id);
+    wake_ = true;
   }
   // persisted first: a daemon killed before the scancel sends it after the restart.
   store_.request_cancel_active(id);
@@ -164,8 +167,10 @@ void SlurmExecutor::loop() {
       spdlog::error("slurm executor: {}; retrying in {} s", e.what(), opts_.poll_s);
     }
     std::unique_lock lk(mu_);
+    // woken early by a submission or a cancel; a scancel to retry waits for the next round.
     cv_.wait_for(lk, std::chrono::milliseconds(int64_t(opts_.poll_s * 1000)),
-                 [&] { return stopping_ || !pending_.empty() || !cancels_.empty(); });
+                 [&] { return stopping_ || wake_; });
+    wake_ = false;
     if (stopping_) break;
   }
 }

@@ -101,6 +101,7 @@ class SlurmExecutor : public JobExecutor {
   std::mutex mu_;
   std::condition_variable cv_;
   bool stopping_ = false;
+  bool wake_ = false;
   std::vector<Pending> pending_;
   std::set<std::string> cancels_;  // ids whose scancel is due
   std::set<std::string> active_;   // tracked ids (for cancel())
