@@ -3,8 +3,8 @@
 #include <google/protobuf/util/time_util.h>
 #include <spdlog/spdlog.h>
 
-#include "core/compile.h"
-#include "core/run.h"
+#include "core/api.h"
+#include "core/model/compile.h"
 #include "io/proto_json.h"
 #include "io/scene_json.h"
 #include "io/sha256.h"

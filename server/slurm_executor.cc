@@ -11,8 +11,8 @@
 
 #include <spdlog/spdlog.h>
 
-#include "core/compile.h"
-#include "core/estimate.h"
+#include "core/model/compile.h"
+#include "core/model/estimate.h"
 #include "io/proto_json.h"
 #include "server/subprocess.h"
 
