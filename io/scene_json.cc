@@ -7,6 +7,7 @@
 #include <google/protobuf/util/json_util.h>
 
 #include "io/proto_json.h"
+#include "io/scene_check.h"
 #include "io/set_override.h"
 
 namespace magfilt::io {
@@ -16,7 +17,7 @@ v1::Scene scene_from_json(const std::string& json_text) {
   v1::Scene scene;
   pbu::JsonParseOptions opts;
   opts.ignore_unknown_fields = false;
-  auto st = pbu::JsonStringToMessage(json_text, &scene, opts);
+  auto st = pbu::JsonStringToMessage(check_scene_json(json_text), &scene, opts);
   if (!st.ok()) throw SceneError("scene JSON: " + std::string(st.message()));
   return scene;
 }

@@ -39,8 +39,9 @@ expect_rc 1 "$BIN/magfilt" --server "$SERVER" --tls-ca "$C/ca.pem" list
 grep -q "UNAUTHENTICATED\|requires a bearer token" "$WORK/err.txt" || fail "no token: $(cat "$WORK/err.txt")"
 expect_rc 1 as wrong-token-0123456789abcdef list
 grep -q "unknown token" "$WORK/err.txt" || fail "wrong token: $(cat "$WORK/err.txt")"
-# the server's certificate is not trusted without the CA, and plaintext gets nowhere.
-expect_rc 1 env MAGFILT_TOKEN=$ALICE "$BIN/magfilt" --server "$SERVER" --timeout 3 list
+# the server's certificate is not trusted without the CA, and plaintext gets nowhere
+# (no secure channel: exit 5, as for an unreachable daemon).
+expect_rc 5 env MAGFILT_TOKEN=$ALICE "$BIN/magfilt" --server "$SERVER" --timeout 3 list
 expect_rc 0 as "$ALICE" list
 
 expect_rc 0 as "$ALICE" submit "$SCENE" --name alice-job
@@ -77,7 +78,7 @@ wait "$DAEMON_PID" || fail "magfiltd exited non-zero on SIGTERM"
 start_daemon 127.0.0.1:0 "$WORK/mtls.log" --tls-cert "$C/server.pem" --tls-key "$C/server.key" \
   --tls-client-ca "$C/ca.pem"
 grep -q "(mutual TLS)" "$WORK/mtls.log" || fail "no mutual TLS line"
-expect_rc 1 "$BIN/magfilt" --server "$SERVER" --tls-ca "$C/ca.pem" --timeout 3 list
+expect_rc 5 "$BIN/magfilt" --server "$SERVER" --tls-ca "$C/ca.pem" --timeout 3 list
 expect_rc 0 "$BIN/magfilt" --server "$SERVER" --tls-ca "$C/ca.pem" --tls-cert "$C/client.pem" \
   --tls-key "$C/client.key" list
 kill -TERM "$DAEMON_PID"

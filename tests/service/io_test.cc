@@ -5,6 +5,7 @@
 
 #include "io/csv.h"
 #include "io/proto_json.h"
+#include "io/scene_check.h"
 #include "io/scene_json.h"
 #include "io/set_override.h"
 #include "io/sha256.h"
@@ -104,6 +105,48 @@ TEST(SceneJson, RejectsUnknownFieldsAndBadValues) {
   } catch (const SceneError& e) {
     EXPECT_NE(std::string(e.what()).find("presure_pa"), std::string::npos) << e.what();
   }
+}
+
+std::string error_of(const std::vector<std::string>& sets) {
+  try {
+    scene_with_overrides(kScene, sets);
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SceneJson, UnknownFieldSuggestsTheClosestAndListsTheFields) {
+  const std::string e = error_of({"process.presure_pa=1"});
+  EXPECT_NE(e.find("process.presure_pa: no such field; did you mean process.pressure_pa?"),
+            std::string::npos) << e;
+  EXPECT_NE(e.find("(process has mode, pressure_pa,"), std::string::npos) << e;
+  // nothing close: no suggestion, the list only
+  const std::string far = error_of({"process.zzzzzzzzzz=1"});
+  EXPECT_EQ(far.find("did you mean"), std::string::npos) << far;
+  EXPECT_NE(far.find("process has mode"), std::string::npos) << far;
+  // a misspelt top-level message, and an unknown field in the file itself (camelCase too)
+  EXPECT_NE(error_of({"procss.pressure_pa=1"}).find("did you mean process?"), std::string::npos);
+  try {
+    scene_from_json(R"({"particles": {"diametreM": 1e-5}})");
+    ADD_FAILURE() << "parsed";
+  } catch (const SceneError& x) {
+    EXPECT_NE(std::string(x.what()).find("did you mean particles.diameter_m?"), std::string::npos)
+        << x.what();
+  }
+  EXPECT_EQ(closest_name("seeed", {"count", "seed", "explicit"}), "seed");
+  EXPECT_EQ(closest_name("q", {"count", "seed"}), "");
+}
+
+TEST(SceneJson, EnumValuesMatchInAnyCaseAndUnknownOnesListTheValues) {
+  EXPECT_EQ(scene_with_overrides(kScene, {"numerics.integrator=abm3"}).numerics().integrator(),
+            v1::ABM3);
+  EXPECT_EQ(scene_from_json(R"({"numerics": {"integrator": "Beeman"}})").numerics().integrator(),
+            v1::BEEMAN);
+  const std::string e = error_of({"numerics.integrator=RK4"});
+  EXPECT_NE(e.find("numerics.integrator: \"RK4\" is not a value of Integrator; one of "
+                   "VELOCITY_VERLET, ABM3, BEEMAN, EULER"),
+            std::string::npos) << e;
 }
 
 TEST(SceneJson, CanonicalJsonIsStable) {
