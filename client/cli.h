@@ -72,6 +72,14 @@ int samples(const Context& ctx, const std::string& id, bool csv);
 // the final particles of a finished job; csv: the columns of magfilt-sim's particles.csv.
 int particles(const Context& ctx, const std::string& id, bool csv);
 int cancel(const Context& ctx, const std::string& id);
+
+struct PlotArgs {
+  std::vector<std::string> ids;
+  std::string what = "filtrate";  // filtrate, ruth, cake, velocity, porosity
+  std::string out;                // .svg or .png
+};
+// draws the jobs' curves with gnuplot (cli_plot.cc).
+int plot(const Context& ctx, const PlotArgs& args);
 int remove(const Context& ctx, const std::string& id);
 
 // the table of `samples` and `particles`: a column per field of the record (cli_table.cc).

@@ -83,6 +83,16 @@ int main(int argc, char** argv) {
   particles->add_option("id", id, "job id")->required();
   particles->add_flag("--csv", csv, "CSV (the columns of magfilt-sim's particles.csv)");
 
+  cli::PlotArgs plot_args;
+  auto* plot = app.add_subcommand("plot", "draw jobs' curves (gnuplot) into an SVG or PNG file");
+  plot->add_option("ids", plot_args.ids, "job ids (one curve each)")->required();
+  plot->add_option("--what", plot_args.what,
+                   "filtrate (V/A over t with the Ruth fit), ruth (t/V over V), cake (cake and "
+                   "liquid height), velocity (u over t) or porosity (final profile)")
+      ->capture_default_str();
+  plot->add_option("--out", plot_args.out, "FILE.svg or FILE.png")->required();
+  plot->footer("example: magfilt plot 3f2a 9c1e --what ruth --out ruth.svg");
+
   auto* cancel = app.add_subcommand("cancel", "cancel a queued or running job");
   cancel->add_option("id", id, "job id")->required();
   auto* del = app.add_subcommand("delete", "delete a finished job with its data");
@@ -119,6 +129,7 @@ int main(int argc, char** argv) {
   if (*samples) return cli::samples(ctx, id, csv);
   if (*particles) return cli::particles(ctx, id, csv);
   if (*cancel) return cli::cancel(ctx, id);
+  if (*plot) return cli::plot(ctx, plot_args);
   if (*del) return cli::remove(ctx, id);
   return cli::kExitError;
 }

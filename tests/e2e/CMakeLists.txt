@@ -31,3 +31,9 @@ add_test(NAME e2e.install_check
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_check.sh $<TARGET_FILE_DIR:magfiltd>
                  ${E2E_SCENE} ${CMAKE_BINARY_DIR})
 set_tests_properties(e2e.install_check PROPERTIES TIMEOUT 120)
+
+# magfilt plot: SVG and PNG for every --what, against a real daemon.
+add_test(NAME e2e.plot_check
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_check.sh $<TARGET_FILE_DIR:magfiltd>
+                 ${E2E_SCENE} ${PROJECT_SOURCE_DIR})
+set_tests_properties(e2e.plot_check PROPERTIES TIMEOUT 120)
