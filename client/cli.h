@@ -18,6 +18,8 @@ constexpr int kExitOk = 0;
 constexpr int kExitError = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitNotFound = 3;
+constexpr int kExitJobFailed = 4;    // the job watched ended FAILED or CANCELLED
+constexpr int kExitUnreachable = 5;  // no daemon answered (UNAVAILABLE, or no answer in time)
 
 // exit code for a failed RPC.
 int exit_code_for(grpc::StatusCode code);
@@ -85,6 +87,14 @@ int samples(const Context& ctx, const std::string& id, bool csv);
 // the final particles of a finished job; csv: the columns of magfilt-sim's particles.csv.
 int particles(const Context& ctx, const std::string& id, bool csv);
 int cancel(const Context& ctx, const std::string& id);
+
+struct PlotArgs {
+  std::vector<std::string> ids;
+  std::string what = "filtrate";  // filtrate, ruth, cake, velocity, porosity
+  std::string out;                // .svg or .png
+};
+// draws the jobs' curves with gnuplot (cli_plot.cc).
+int plot(const Context& ctx, const PlotArgs& args);
 int remove(const Context& ctx, const std::string& id);
 
 // the table of `samples` and `particles`: a column per field of the record (cli_table.cc).

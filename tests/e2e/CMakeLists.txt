@@ -26,3 +26,21 @@ add_test(NAME e2e.slurm
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm.sh $<TARGET_FILE_DIR:magfiltd>
                  ${E2E_SCENE} ${PROJECT_SOURCE_DIR}/deploy)
 set_tests_properties(e2e.slurm PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
+
+# the Python client (client/python) against a real daemon.
+add_test(NAME e2e.python_client
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_client.sh $<TARGET_FILE_DIR:magfiltd>
+                 ${E2E_SCENE} ${PROJECT_SOURCE_DIR})
+set_tests_properties(e2e.python_client PROPERTIES TIMEOUT 120)
+
+# cmake --install: programs on PATH, bash completion, scenes.
+add_test(NAME e2e.install_check
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_check.sh $<TARGET_FILE_DIR:magfiltd>
+                 ${E2E_SCENE} ${CMAKE_BINARY_DIR})
+set_tests_properties(e2e.install_check PROPERTIES TIMEOUT 120)
+
+# magfilt plot: SVG and PNG for every --what, against a real daemon.
+add_test(NAME e2e.plot_check
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_check.sh $<TARGET_FILE_DIR:magfiltd>
+                 ${E2E_SCENE} ${PROJECT_SOURCE_DIR})
+set_tests_properties(e2e.plot_check PROPERTIES TIMEOUT 120)
