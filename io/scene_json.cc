@@ -10,6 +10,7 @@
 
 #include "core/utf8.h"
 #include "io/proto_json.h"
+#include "io/scene_check.h"
 #include "io/set_override.h"
 
 namespace magfilt::io {
@@ -110,7 +111,13 @@ v1::Scene scene_from_json(const std::string& json_text) {
   v1::Scene scene;
   pbu::JsonParseOptions opts;
   opts.ignore_unknown_fields = false;
-  auto st = pbu::JsonStringToMessage(json_text, &scene, opts);
+  std::string checked;
+  try {
+    checked = check_scene_json(json_text);
+  } catch (const SceneError& e) {
+    throw SceneError(clipped(e.what()));
+  }
+  auto st = pbu::JsonStringToMessage(checked, &scene, opts);
   if (!st.ok()) throw SceneError("scene JSON: " + clipped(std::string(st.message())));
   NestedArrayFinder nested;
   nlohmann::json::sax_parse(json_text, &nested);

@@ -9,8 +9,8 @@ files=(
   io/csv.cc io/csv.h io/proto_json.cc io/proto_json.h io/scene_json.cc io/scene_json.h
   io/set_override.cc io/set_override.h io/sha256.cc io/sha256.h
   server/record_columns.cc server/record_columns.h
-  client/cli_table.cc core/format.h core/scene_spec.cc core/scene_spec.h tools/scene_docs.cc
-  tests/core/compile_test.cc tests/core/validation_test.cc core/utf8.h core/estimate.h
+  client/cli_table.cc core/format.h core/model/scene_spec.cc core/model/scene_spec.h tools/scene_docs.cc
+  tests/core/compile_test.cc tests/core/validation_test.cc core/utf8.h core/model/estimate.h
   tests/fuzz/scene_fuzz.cc tests/fuzz/request_fuzz.cc tests/service/hostile_input_test.cc
   tests/service/hostile_requests_test.cc tests/core/utf8_test.cc
   tests/core/particle_estimate_test.cc tests/core/extreme_scales_test.cc

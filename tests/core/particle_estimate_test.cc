@@ -1,12 +1,12 @@
-// particle_estimate_test.cc: the particle count from the scene alone (core/estimate.h),
+// particle_estimate_test.cc: the particle count from the scene alone (core/model/estimate.h),
 // which validation bounds and magfiltd checks before placement, against the count compile
 // draws; and the refusal of a fraction that would give more than particles.count allows.
 #include <gtest/gtest.h>
 
 #include <google/protobuf/util/json_util.h>
 
-#include "core/compile.h"
-#include "core/estimate.h"
+#include "core/model/compile.h"
+#include "core/model/estimate.h"
 
 namespace magfilt {
 namespace {

@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "client/cli.h"
-#include "core/compile.h"
+#include "core/model/compile.h"
 #include "io/proto_json.h"
 #include "test_daemon.h"
 
