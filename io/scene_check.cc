@@ -48,7 +48,7 @@ std::string at(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
 }
 
-void check_enum(json& v, const gp::FieldDescriptor* f, const std::string& path) {
+void check_enum(json& v, const gp::FieldDescriptor* f, const std::string& path, bool& changed) {
   if (!v.is_string()) return;  // numbers and null: the protobuf parser decides
   const gp::EnumDescriptor* e = f->enum_type();
   const std::string want = upper(v.get<std::string>());
@@ -58,7 +58,7 @@ void check_enum(json& v, const gp::FieldDescriptor* f, const std::string& path) 
     if (name.size() < 12 || name.compare(name.size() - 12, 12, "_UNSPECIFIED") != 0)
       names.push_back(name);
     if (name == want) {
-      v = e->value(i)->name();
+      if (v.get<std::string>() != name) v = name, changed = true;
       return;
     }
   }
@@ -66,15 +66,17 @@ void check_enum(json& v, const gp::FieldDescriptor* f, const std::string& path) 
                    "; one of " + list(names));
 }
 
-void check_message(json& obj, const gp::Descriptor* d, const std::string& path, int depth);
+void check_message(json& obj, const gp::Descriptor* d, const std::string& path, int depth,
+                   bool& changed);
 
-void check_value(json& v, const gp::FieldDescriptor* f, const std::string& path, int depth) {
+void check_value(json& v, const gp::FieldDescriptor* f, const std::string& path, int depth,
+                 bool& changed) {
   if (f->is_map()) return;  // user keys: nothing to check against the descriptor
   auto one = [&](json& x, const std::string& p) {
-    if (f->type() == gp::FieldDescriptor::TYPE_ENUM) check_enum(x, f, p);
+    if (f->type() == gp::FieldDescriptor::TYPE_ENUM) check_enum(x, f, p, changed);
     if (f->type() == gp::FieldDescriptor::TYPE_MESSAGE && x.is_object() &&
         f->message_type()->file()->package() == "magfilt.v1")
-      check_message(x, f->message_type(), p, depth + 1);
+      check_message(x, f->message_type(), p, depth + 1, changed);
   };
   if (f->is_repeated() && v.is_array()) {
     for (size_t i = 0; i < v.size(); ++i) one(v[i], path + "[" + std::to_string(i) + "]");
@@ -83,7 +85,8 @@ void check_value(json& v, const gp::FieldDescriptor* f, const std::string& path,
   }
 }
 
-void check_message(json& obj, const gp::Descriptor* d, const std::string& path, int depth) {
+void check_message(json& obj, const gp::Descriptor* d, const std::string& path, int depth,
+                   bool& changed) {
   if (depth > 32) throw SceneError(path + ": nested deeper than any scene message");
   for (auto it = obj.begin(); it != obj.end(); ++it) {
     const std::string& key = it.key();
@@ -97,7 +100,7 @@ void check_message(json& obj, const gp::Descriptor* d, const std::string& path, 
                        (near.empty() ? "" : "; did you mean " + at(path, near) + "?") + " (" +
                        (path.empty() ? "a scene" : path) + " has " + list(names) + ")");
     }
-    check_value(it.value(), f, at(path, key), depth);
+    check_value(it.value(), f, at(path, key), depth, changed);
   }
 }
 
@@ -115,10 +118,32 @@ std::string closest_name(const std::string& word, const std::vector<std::string>
 }
 
 std::string check_scene_json(const std::string& json_text) {
+  // nested deeper than any scene: left to the protobuf parser's depth limit (the tree
+  // walk and dump() below recurse)
+  int depth = 0, max_depth = 0;
+  bool in_string = false, escaped = false;
+  for (char c : json_text) {
+    if (in_string) {
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '{' || c == '[') {
+      max_depth = std::max(max_depth, ++depth);
+    } else if (c == '}' || c == ']') {
+      --depth;
+    }
+  }
+  if (max_depth > 32) return json_text;
   json tree = json::parse(json_text, nullptr, /*allow_exceptions=*/false);
   if (tree.is_discarded() || !tree.is_object()) return json_text;
-  check_message(tree, v1::Scene::descriptor(), "", 0);
-  return tree.dump();
+  bool changed = false;
+  check_message(tree, v1::Scene::descriptor(), "", 0, changed);
+  return changed ? tree.dump() : json_text;
 }
 
 }  // namespace magfilt::io

@@ -115,7 +115,7 @@ v1::Scene scene_from_json(const std::string& json_text) {
   try {
     checked = check_scene_json(json_text);
   } catch (const SceneError& e) {
-    throw SceneError(clipped(e.what()));
+    throw SceneError("scene JSON: " + clipped(e.what()));
   }
   auto st = pbu::JsonStringToMessage(checked, &scene, opts);
   if (!st.ok()) throw SceneError("scene JSON: " + clipped(std::string(st.message())));

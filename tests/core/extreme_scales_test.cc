@@ -7,8 +7,8 @@
 
 #include <google/protobuf/util/json_util.h>
 
-#include "core/model/compile.h"
 #include "core/api.h"
+#include "core/model/compile.h"
 
 namespace magfilt {
 namespace {

@@ -15,9 +15,9 @@
 
 #include <google/protobuf/stubs/logging.h>
 
+#include "core/api.h"
 #include "core/model/compile.h"
 #include "core/model/estimate.h"
-#include "core/api.h"
 #include "core/utf8.h"
 #include "io/scene_json.h"
 #include "magfilt/v1/service.pb.h"

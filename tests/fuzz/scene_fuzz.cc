@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "core/api.h"
 #include "core/model/compile.h"
 #include "core/model/estimate.h"
-#include "core/api.h"
 #include "io/scene_json.h"
 
 namespace {

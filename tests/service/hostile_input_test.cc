@@ -74,12 +74,12 @@ TEST_F(HostileFile, MalformedJson) {
 
 TEST_F(HostileFile, UnknownField) {
   expect_refused(run_text(R"({"domain": {"lx_m": 1e-4, "bogus_m": 1}})"),
-                 {"scene JSON: (domain) bogus_m: Cannot find field."});
+                 {"scene JSON: domain.bogus_m: no such field (domain has lx_m, ly_m,"});
 }
 
 TEST_F(HostileFile, UnknownSetPath) {
   expect_refused(run_set({"process.bogus=1"}),
-                 {"after --set: scene JSON: (process) bogus: Cannot find field."});
+                 {"after --set: scene JSON: process.bogus: no such field (process has mode,"});
 }
 
 TEST_F(HostileFile, NanDiameter) {
