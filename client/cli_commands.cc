@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "client/cli.h"
+#include "core/utf8.h"
 #include "io/csv.h"
 #include "io/proto_json.h"
 #include "io/scene_json.h"
@@ -49,6 +50,11 @@ int submit(const Context& ctx, const SubmitArgs& args) {
     std::cerr << "magfilt: submit: " << e.what() << "\n";
     return kExitBadInput;
   }
+  // gRPC would refuse the request without saying why (protobuf strings are UTF-8)
+  if (const std::string why = utf8_problem(args.name); !why.empty()) {
+    std::cerr << "magfilt: submit: --name " << why << "\n";
+    return kExitBadInput;
+  }
   req.set_display_name(args.name);
   auto stub = ctx.stub();
   auto call = ctx.call();
@@ -60,8 +66,9 @@ int submit(const Context& ctx, const SubmitArgs& args) {
   return watch(ctx, job.id(), std::cerr);
 }
 
-int list(const Context& ctx, const std::string& state_arg, bool json) {
+int list(const Context& ctx, const std::string& state_arg, bool json, const std::string& study) {
   v1::ListJobsRequest req;
+  req.set_study_id(study);
   if (!state_arg.empty()) {
     // state names in any case: --state succeeded works too.
     std::string state = state_arg;
@@ -93,7 +100,13 @@ int list(const Context& ctx, const std::string& state_arg, bool json) {
     return kExitOk;
   }
   std::printf("%-16s  %-9s  %-20s  %-12s  %s\n", "ID", "STATE", "CREATED", "SIMULATED", "NAME");
-  for (const auto& j : all.jobs()) std::cout << list_row(j) << "\n";
+  for (const auto& j : all.jobs()) {
+    std::cout << list_row(j);
+    // a study's jobs: where each runs (the Slurm array task).
+    if (!study.empty() && !j.slurm_job_id().empty())
+      std::cout << "  [slurm " << j.slurm_job_id() << "]";
+    std::cout << "\n";
+  }
   return kExitOk;
 }
 
