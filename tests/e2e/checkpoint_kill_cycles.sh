@@ -19,10 +19,10 @@ echo "kill moments from seed $SEED (E2E_SEED=$SEED repeats them)"
 
 # a few cpu seconds each
 specs=(
-  "--set particles.seed=11 --set stop.end_time_s=3"
-  "--set particles.seed=12 --set numerics.integrator=ABM3 --set stop.end_time_s=1.5"
-  "--set particles.seed=13 --set contact.friction_static=0.3 --set contact.friction_dynamic=0.3 --set contact.rotation=true --set stop.end_time_s=2"
-  "--set particles.seed=14 --set process.mode=CONSTANT_PRESSURE --set process.pressure_pa=1e4 --set process.medium_resistance_per_m=1e10 --set stop.end_time_s=1.2"
+  "--set particles.seed=11 --set stop.end_time_s=4.5"
+  "--set particles.seed=12 --set numerics.integrator=ABM3 --set stop.end_time_s=2.2"
+  "--set particles.seed=13 --set contact.friction_static=0.3 --set contact.friction_dynamic=0.3 --set contact.rotation=true --set stop.end_time_s=3"
+  "--set particles.seed=14 --set process.mode=CONSTANT_PRESSURE --set process.pressure_pa=1e4 --set process.medium_resistance_per_m=1e10 --set stop.end_time_s=1.8"
 )
 njobs=${#specs[@]}
 
@@ -73,7 +73,9 @@ all_final() {
 # hit running jobs
 killed_running=0
 while ((killed_running < 10 && cycle < 40)) && ! all_final; do
-  sleep "$(awk -v r="$RANDOM" 'BEGIN { printf "%.2f", 0.2 + 0.8 * r / 32767 }')"
+  # 0.1-0.6 s between kills: on a fast idle machine the four jobs take ~10 s of running in
+  # all, so at least 10 kills land while they run; on a slow one they only run longer
+  sleep "$(awk -v r="$RANDOM" 'BEGIN { printf "%.2f", 0.1 + 0.5 * r / 32767 }')"
   running=$(mf list 2>/dev/null | grep -c " RUNNING " || true)
   daemon_cpu=$(add "$daemon_cpu" "$(cpu_of "$DAEMON_PID")")
   kill -9 "$DAEMON_PID"
