@@ -116,7 +116,8 @@ int main(int argc, char** argv) {
   app.add_option("--clients", clients)->check(CLI::Range(1, 1000))->capture_default_str();
   app.add_option("--seconds", seconds, "submit for this long [s]")->capture_default_str();
   app.add_option("--jobs-per-client", jobs_per_client)->capture_default_str();
-  app.add_option("--end-time", end_time_s, "simulated time of each small job [s]")->capture_default_str();
+  app.add_option("--end-time", end_time_s, "simulated time of each small job [s]")
+      ->capture_default_str();
   app.add_option("--big-particles", big_particles,
                  "one more client submits jobs of this many particles (0: none)")
       ->capture_default_str();
@@ -313,7 +314,8 @@ int main(int argc, char** argv) {
   std::printf(" ), %lld lost, %lld without all samples; %lld refused busy\n", (long long)lost,
               (long long)incomplete, (long long)stats.rejected_busy);
   std::printf("samples: %lld stored in order; %lld watched, %lld watch gaps\n",
-              (long long)samples_total, (long long)stats.watch_samples, (long long)stats.watch_gaps);
+              (long long)samples_total, (long long)stats.watch_samples,
+              (long long)stats.watch_gaps);
   if (daemon_pid > 0) {
     std::printf("magfiltd peak RSS: %.1f MiB\n", double(peak_rss_kib(daemon_pid)) / 1024.0);
   }

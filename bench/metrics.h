@@ -48,7 +48,10 @@ inline double interior_porosity(const std::vector<v1::Particle>& p, double area)
   if (p.empty() || area <= 0) return NAN;
   std::vector<double> z;
   double d = 0;
-  for (const auto& q : p) { z.push_back(q.z_m()); d += q.diameter_m(); }
+  for (const auto& q : p) {
+    z.push_back(q.z_m());
+    d += q.diameter_m();
+  }
   d /= static_cast<double>(p.size());
   std::sort(z.begin(), z.end());
   const double h = z[static_cast<size_t>(0.95 * static_cast<double>(z.size() - 1))];
@@ -66,6 +69,8 @@ inline double mean_height(const std::vector<v1::Particle>& p) {
   return p.empty() ? NAN : s / static_cast<double>(p.size());
 }
 
-inline double rel_err(double x, double ref) { return ref != 0 ? std::abs(x / ref - 1) : std::abs(x); }
+inline double rel_err(double x, double ref) {
+  return ref != 0 ? std::abs(x / ref - 1) : std::abs(x);
+}
 
 }  // namespace magfilt::bench

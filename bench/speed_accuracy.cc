@@ -2,11 +2,11 @@
 // the same runs (docs/performance.md). three kinds of case:
 //   collision (no --scene): head-on Hertz collisions with damping (restitution e = 0.5);
 //       accuracy is the relative error of the rebound restitution against the requested e
-//       (exact for this contact model, docs/physics.md §4.3). one collision alone is noisy: the error
-//       depends on where in a step the contact starts. so every configuration runs
-//       3 impact speeds x 4 start phases (the initial gap shifted by k/4 of the distance
-//       closed in one step), and the error is the mean |e - 0.5| / 0.5 over the 12;
-//       wall time is the sum over the 12.
+//       (exact for this contact model, docs/physics.md §4.3). one collision alone is noisy: the
+//       error depends on where in a step the contact starts. so every configuration runs 3 impact
+//       speeds x 4 start phases (the initial gap shifted by k/4 of the distance closed in one
+//       step), and the error is the mean |e - 0.5| / 0.5 over the 12; wall time is the sum over
+//       the 12.
 //   filtration scene (process on, e.g. scenes/quickstart.json): against a reference run
 //       at a 4x smaller dt_safety than the smallest charted: |cake porosity - ref|, the
 //       relative error of the Ruth-fit specific cake resistance alpha, of the filtrate
@@ -48,7 +48,8 @@ namespace mb = magfilt::bench;
 std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;
   std::stringstream ss(s);
-  for (std::string x; std::getline(ss, x, ',');) if (!x.empty()) out.push_back(x);
+  for (std::string x; std::getline(ss, x, ',');)
+    if (!x.empty()) out.push_back(x);
   return out;
 }
 
@@ -112,7 +113,8 @@ struct Reference {
   double t_star = 0, v_star = 0, eps_int = 0, zmean = 0;
 };
 
-Reference reference_from(const magfilt::RunOutcome& out, std::vector<std::pair<double, double>> tv, double area) {
+Reference reference_from(const magfilt::RunOutcome& out, std::vector<std::pair<double, double>> tv,
+                         double area) {
   Reference r{out, std::move(tv)};
   r.t_star = 0.5 * out.result.t_end_s();
   r.v_star = mb::volume_at(r.tv, r.t_star);
@@ -122,16 +124,19 @@ Reference reference_from(const magfilt::RunOutcome& out, std::vector<std::pair<d
 }
 
 // accuracy figures of one scene run against the reference
-std::map<std::string, double> scene_metrics(const magfilt::RunOutcome& o, const std::vector<std::pair<double, double>>& tv,
+std::map<std::string, double> scene_metrics(const magfilt::RunOutcome& o,
+                                            const std::vector<std::pair<double, double>>& tv,
                                             const Reference& ref, bool flow, double area) {
   std::map<std::string, double> m;
   if (flow) {
     m["porosity_abs_err"] = std::abs(o.result.cake_porosity() - ref.out.result.cake_porosity());
-    m["alpha_rel_err"] = mb::rel_err(o.result.alpha_fit_m_per_kg(), ref.out.result.alpha_fit_m_per_kg());
+    m["alpha_rel_err"] =
+        mb::rel_err(o.result.alpha_fit_m_per_kg(), ref.out.result.alpha_fit_m_per_kg());
     m["V_at_tstar_rel_err"] = mb::rel_err(mb::volume_at(tv, ref.t_star), ref.v_star);
     m["t_end_rel_err"] = mb::rel_err(o.result.t_end_s(), ref.out.result.t_end_s());
   } else {
-    m["interior_porosity_abs_err"] = std::abs(mb::interior_porosity(o.particles, area) - ref.eps_int);
+    m["interior_porosity_abs_err"] =
+        std::abs(mb::interior_porosity(o.particles, area) - ref.eps_int);
     m["mean_height_rel_err"] = mb::rel_err(mb::mean_height(o.particles), ref.zmean);
   }
   return m;
@@ -147,7 +152,8 @@ double cpu_now() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-Measured run_scene_case(const Scene& base, const Config& c, const Reference& ref, bool flow, double area) {
+Measured run_scene_case(const Scene& base, const Config& c, const Reference& ref, bool flow,
+                        double area) {
   Scene sc = base;
   apply(sc, c.integrator, c.safety);
   mb::SeriesSink sink;
@@ -220,7 +226,8 @@ Measured run_collision_case(const Config& c, const std::vector<double>& dts) {
 
 int main(int argc, char** argv) {
   CLI::App app{"magfilt speed vs accuracy benchmark"};
-  std::string scene_file, safety_s = "0.05,0.1,0.2,0.4,0.8", integ_s = "VELOCITY_VERLET,ABM3,BEEMAN", csv;
+  std::string scene_file, safety_s = "0.05,0.1,0.2,0.4,0.8",
+                          integ_s = "VELOCITY_VERLET,ABM3,BEEMAN", csv;
   std::vector<std::string> sets;
   int reps = 3;
   bool floor = false;
@@ -230,8 +237,10 @@ int main(int argc, char** argv) {
   app.add_option("--reps", reps, "repetitions per configuration (alternating)");
   app.add_option("--safety", safety_s, "numerics.dt_safety values (fraction of the stable dt)");
   app.add_option("--integrators", integ_s, "integrators (proto enum names)");
-  app.add_option("--ref-safety", ref_safety, "dt_safety of the reference run (default: smallest / 4)");
-  app.add_flag("--floor", floor, "also run BEEMAN at the reference dt: the chaos floor of the errors");
+  app.add_option("--ref-safety", ref_safety,
+                 "dt_safety of the reference run (default: smallest / 4)");
+  app.add_flag("--floor", floor,
+               "also run BEEMAN at the reference dt: the chaos floor of the errors");
   app.add_option("--csv", csv, "also write the table as CSV");
   CLI11_PARSE(app, argc, argv);
   const std::string load_start = load_avg();
@@ -282,16 +291,24 @@ int main(int argc, char** argv) {
       runs[k].push_back(collision ? run_collision_case(configs[k], dts[k])
                                   : run_scene_case(base, configs[k], ref, flow, area));
 
-  std::printf("# speed vs accuracy: %s\n", collision ? "head-on Hertz collisions (e = 0.5), 3 speeds x 4 phases"
-                                                    : scene_file.c_str());
+  std::printf(
+      "# speed vs accuracy: %s\n",
+      collision ? "head-on Hertz collisions (e = 0.5), 3 speeds x 4 phases" : scene_file.c_str());
   std::printf("# command:");
   for (int i = 0; i < argc; ++i) std::printf(" %s", argv[i]);
-  std::printf("\n# %d alternating repetitions per configuration; wall and cpu time are medians (min-max);\n"
-              "# particle-steps/s per cpu second (median); load avg at start %s", reps, load_start.c_str());
+  std::printf(
+      "\n# %d alternating repetitions per configuration; wall and cpu time are medians (min-max);\n"
+      "# particle-steps/s per cpu second (median); load avg at start %s",
+      reps, load_start.c_str());
   std::vector<std::string> names;
   for (const auto& rk : runs)
-    if (!rk.back().failed) { for (const auto& [k, v] : rk.back().metric) names.push_back(k); break; }
-  std::printf("| integrator | dt_safety | dt s | steps | wall s (min-max) | cpu s (min-max) | particle-steps/cpu-s |");
+    if (!rk.back().failed) {
+      for (const auto& [k, v] : rk.back().metric) names.push_back(k);
+      break;
+    }
+  std::printf(
+      "| integrator | dt_safety | dt s | steps | wall s (min-max) | cpu s (min-max) | "
+      "particle-steps/cpu-s |");
   for (const auto& n : names) std::printf(" %s |", n.c_str());
   std::printf("\n|---|---|---|---|---|---|---|");
   for (size_t k = 0; k < names.size(); ++k) std::printf("---|");
@@ -299,7 +316,8 @@ int main(int argc, char** argv) {
   std::ofstream out_csv;
   if (!csv.empty()) {
     out_csv.open(csv);
-    out_csv << "integrator,dt_safety,dt_s,steps,wall_s_median,wall_s_min,wall_s_max,cpu_s_median,cpu_s_min,cpu_s_max,"
+    out_csv << "integrator,dt_safety,dt_s,steps,wall_s_median,wall_s_min,wall_s_max,cpu_s_median,"
+               "cpu_s_min,cpu_s_max,"
                "particle_steps_per_cpu_s";
     for (const auto& n : names) out_csv << "," << n;
     out_csv << "\n";
@@ -320,15 +338,20 @@ int main(int argc, char** argv) {
     const double c = median(cpus);
     const double cmin = *std::min_element(cpus.begin(), cpus.end());
     const double cmax = *std::max_element(cpus.begin(), cpus.end());
-    std::printf("| %s | %g | %.3g | %.0f | %.3g (%.3g-%.3g) | %.3g (%.3g-%.3g) | %.3g |", configs[k].integrator.c_str(),
-                configs[k].safety, last.dt, last.steps, w, wmin, wmax, c, cmin, cmax, median(pps));
-    if (out_csv) out_csv << configs[k].integrator << "," << configs[k].safety << "," << last.dt << "," << last.steps << ","
-                         << w << "," << wmin << "," << wmax << "," << c << "," << cmin << "," << cmax << "," << median(pps);
+    std::printf("| %s | %g | %.3g | %.0f | %.3g (%.3g-%.3g) | %.3g (%.3g-%.3g) | %.3g |",
+                configs[k].integrator.c_str(), configs[k].safety, last.dt, last.steps, w, wmin,
+                wmax, c, cmin, cmax, median(pps));
+    if (out_csv)
+      out_csv << configs[k].integrator << "," << configs[k].safety << "," << last.dt << ","
+              << last.steps << "," << w << "," << wmin << "," << wmax << "," << c << "," << cmin
+              << "," << cmax << "," << median(pps);
     for (const auto& n : names) {
       const auto it = last.metric.find(n);
       const double v = (last.failed || it == last.metric.end()) ? NAN : it->second;
-      if (std::isnan(v)) std::printf(" FAILED |");
-      else std::printf(" %.3g |", v);
+      if (std::isnan(v))
+        std::printf(" FAILED |");
+      else
+        std::printf(" %.3g |", v);
       if (out_csv) out_csv << "," << v;
     }
     std::printf("%s\n", same ? "" : " (accuracy differed between repetitions!)");
@@ -337,11 +360,13 @@ int main(int argc, char** argv) {
   std::printf("# load avg at end %s", load_avg().c_str());
   if (!collision) {
     const auto& rr = ref.out.result;
-    std::printf("# reference: VELOCITY_VERLET at dt_safety %g (dt %.3g s, %lld steps, %.3g s wall): ", ref_safety,
-                rr.dt_s(), static_cast<long long>(rr.steps()), rr.wall_time_s());
+    std::printf(
+        "# reference: VELOCITY_VERLET at dt_safety %g (dt %.3g s, %lld steps, %.3g s wall): ",
+        ref_safety, rr.dt_s(), static_cast<long long>(rr.steps()), rr.wall_time_s());
     if (flow)
-      std::printf("cake porosity %.5f, alpha %.5g m/kg, V(t* = %.4g s) %.5g m3, t_end %.5g s\n", rr.cake_porosity(),
-                  rr.alpha_fit_m_per_kg(), ref.t_star, ref.v_star, rr.t_end_s());
+      std::printf("cake porosity %.5f, alpha %.5g m/kg, V(t* = %.4g s) %.5g m3, t_end %.5g s\n",
+                  rr.cake_porosity(), rr.alpha_fit_m_per_kg(), ref.t_star, ref.v_star,
+                  rr.t_end_s());
     else
       std::printf("interior porosity %.5f, mean height %.5g m\n", ref.eps_int, ref.zmean);
     if (floor) {

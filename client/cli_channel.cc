@@ -51,8 +51,8 @@ std::string Context::check() const {
 
 std::shared_ptr<grpc::ChannelCredentials> Context::credentials() const {
   std::shared_ptr<grpc::ChannelCredentials> transport;
-  if (wants_tls(*this) || !(insecure || is_unix_target(server) ||
-                            is_loopback_host(target_host(server)))) {
+  if (wants_tls(*this) ||
+      !(insecure || is_unix_target(server) || is_loopback_host(target_host(server)))) {
     grpc::SslCredentialsOptions o;
     if (!tls_ca_file.empty()) o.pem_root_certs = read_file(tls_ca_file, "--tls-ca");
     if (!tls_cert_file.empty()) {

@@ -33,7 +33,8 @@ std::string format_time(const google::protobuf::Timestamp& t) {
 std::string sample_line(const v1::Sample& s) {
   char buf[256];
   std::snprintf(buf, sizeof buf,
-                "#%-5" PRId64 " t=%-10.4g s  V/A=%-10.4g m  h_cake=%-10.4g m  u=%-10.4g m/s  "
+                "#%-5" PRId64
+                " t=%-10.4g s  V/A=%-10.4g m  h_cake=%-10.4g m  u=%-10.4g m/s  "
                 "eps=%.4f  cake=%" PRId64 "  step=%" PRId64,
                 s.seq(), s.t_s(), s.specific_filtrate_m3_per_m2(), s.cake_height_m(),
                 s.filtrate_velocity_m_per_s(), s.cake_porosity(), s.cake_particles(), s.step());
@@ -58,7 +59,8 @@ std::string list_row(const v1::Job& job) {
 std::string job_summary(const v1::Job& job) {
   std::string o;
   auto line = [&](const std::string& k, const std::string& v) { o += k + v + "\n"; };
-  line("job:          ", job.id() + (job.display_name().empty() ? "" : "  (" + job.display_name() + ")"));
+  line("job:          ",
+       job.id() + (job.display_name().empty() ? "" : "  (" + job.display_name() + ")"));
   line("state:        ", v1::JobState_Name(job.state()));
   line("created:      ", format_time(job.create_time()));
   line("started:      ", format_time(job.start_time()));
@@ -94,11 +96,12 @@ std::string job_summary(const v1::Job& job) {
   const auto& r = job.result();
   o += "result:\n";
   line("  stop reason:          ", r.stop_reason());
-  line("  simulated time:       ", fmt("%.6g s", r.t_end_s()) + " in " + std::to_string(r.steps()) +
-                                       " steps of " + fmt("%.3g s", r.dt_s()) +
-                                       (r.dt_limited_by().empty() ? "" : " (" + r.dt_limited_by() + ")"));
-  line("  particles:            ", std::to_string(r.particles()) + " (" +
-                                       std::to_string(r.cake_particles()) + " in the cake)");
+  line("  simulated time:       ",
+       fmt("%.6g s", r.t_end_s()) + " in " + std::to_string(r.steps()) + " steps of " +
+           fmt("%.3g s", r.dt_s()) +
+           (r.dt_limited_by().empty() ? "" : " (" + r.dt_limited_by() + ")"));
+  line("  particles:            ",
+       std::to_string(r.particles()) + " (" + std::to_string(r.cake_particles()) + " in the cake)");
   line("  filtrate V/A:         ", fmt("%.6g m^3/m^2", r.specific_filtrate_m3_per_m2()));
   line("  cake height:          ", fmt("%.6g m", r.cake_height_m()));
   line("  cake porosity:        ", fmt("%.4f", r.cake_porosity()));
@@ -115,8 +118,8 @@ std::string job_summary(const v1::Job& job) {
   if (r.alpha_kozeny_carman_m_per_kg() != 0) {
     line("  alpha (Kozeny-Carman): ", fmt("%.4g m/kg", r.alpha_kozeny_carman_m_per_kg()));
   }
-  line("  wall time:            ", fmt("%.3f s", r.wall_time_s()) +
-                                       fmt(" (%.3g particle-steps/s)", r.particle_steps_per_s()));
+  line("  wall time:            ",
+       fmt("%.3f s", r.wall_time_s()) + fmt(" (%.3g particle-steps/s)", r.particle_steps_per_s()));
   return o;
 }
 

@@ -8,14 +8,14 @@
 #include <optional>
 #include <thread>
 
-#include "core/model/compile.h"
-#include "core/step/checkpoint.h"
+#include "core/filtration/result.h"
 #include "core/format.h"
+#include "core/model/compile.h"
+#include "core/model/time_scales.h"
+#include "core/step/checkpoint.h"
 #include "core/step/integrate.h"
 #include "core/step/parallel.h"
-#include "core/filtration/result.h"
 #include "core/step/step.h"
-#include "core/model/time_scales.h"
 
 namespace magfilt {
 
@@ -51,7 +51,10 @@ Health check_health(const Model& m, const State& s, double v_limit, int& culprit
   if (m.on.mutual_dipole && s.mutual.max_specific > m.mag.specific_m_bound * (1 + 1e-9))
     return Health::kMomentBound;
   for (int i = 0; i < m.n; ++i)
-    if (s.v[i].squaredNorm() > v_limit * v_limit) { culprit = i; return Health::kBlowUp; }
+    if (s.v[i].squaredNorm() > v_limit * v_limit) {
+      culprit = i;
+      return Health::kBlowUp;
+    }
   return Health::kOk;
 }
 
@@ -59,27 +62,34 @@ std::string health_message(Health h, const Model& m, const State& s, double v_li
   const std::string where = " at step " + std::to_string(s.step) + " (t = " + sig(s.t, 3) + " s)";
   // a dt above the predicted limit (numerics.allow_unstable) is the likely cause: say so
   const bool over = m.dt > m.dt_stable;
-  const std::string hint = std::string(over ? "; likely cause: numerical instability, dt = " : "; dt = ") +
-                           sig(m.dt, 3) + " s is " + (over ? "above the predicted stable dt " : "within the predicted stable dt ") +
-                           sig(m.dt_stable, 3) + " s for " + integrator_name(m.integrator) +
-                           " (limited by " + m.dt_limited_by + ")";
+  const std::string hint =
+      std::string(over ? "; likely cause: numerical instability, dt = " : "; dt = ") +
+      sig(m.dt, 3) + " s is " +
+      (over ? "above the predicted stable dt " : "within the predicted stable dt ") +
+      sig(m.dt_stable, 3) + " s for " + integrator_name(m.integrator) + " (limited by " +
+      m.dt_limited_by + ")";
   switch (h) {
     case Health::kNonFinite:
-      return "non-finite state (NaN/Inf)" + where + hint + "; lower numerics.dt_s or set it 0 to derive it";
+      return "non-finite state (NaN/Inf)" + where + hint +
+             "; lower numerics.dt_s or set it 0 to derive it";
     case Health::kOverlap:
-      return "contact overlap " + sig(s.max_overlap_rel, 3) + " d exceeds contact.max_overlap_rel " +
-             sig(m.contact.max_overlap_rel, 3) + where + hint +
-             "; the contacts are too soft for the load (raise contact.f_max_n or youngs_modulus_pa) or dt is too large";
+      return "contact overlap " + sig(s.max_overlap_rel, 3) +
+             " d exceeds contact.max_overlap_rel " + sig(m.contact.max_overlap_rel, 3) + where +
+             hint +
+             "; the contacts are too soft for the load (raise contact.f_max_n or "
+             "youngs_modulus_pa) or dt is too large";
     case Health::kBlowUp:
-      return "energy blow-up: particle " + std::to_string(culprit) + " moves at " + sig(s.v[culprit].norm(), 3) +
-             " m/s, over 100x the fastest speed the scene drives (" + sig(v_limit / 100, 3) + " m/s)" +
-             where + hint + "; lower numerics.dt_s";
+      return "energy blow-up: particle " + std::to_string(culprit) + " moves at " +
+             sig(s.v[culprit].norm(), 3) + " m/s, over 100x the fastest speed the scene drives (" +
+             sig(v_limit / 100, 3) + " m/s)" + where + hint + "; lower numerics.dt_s";
     case Health::kMomentBound:
-      return "mutual moments reached M = " + sig(s.mutual.max_specific, 4) + " A m^2/kg, above the bound " +
-             sig(m.mag.specific_m_bound, 4) + " A m^2/kg the dipole cut-off and time step were derived for" +
-             where + "; the beads sit closer than a chain along the field allows (docs/physics.md §3.5); "
+      return "mutual moments reached M = " + sig(s.mutual.max_specific, 4) +
+             " A m^2/kg, above the bound " + sig(m.mag.specific_m_bound, 4) +
+             " A m^2/kg the dipole cut-off and time step were derived for" + where +
+             "; the beads sit closer than a chain along the field allows (docs/physics.md §3.5); "
              "use moment_model FIXED or a lower magnetic.mass_susceptibility_m3_per_kg";
-    case Health::kOk: break;
+    case Health::kOk:
+      break;
   }
   return {};
 }
@@ -87,26 +97,31 @@ std::string health_message(Health h, const Model& m, const State& s, double v_li
 }  // namespace
 
 int job_threads(int requested, const RunOptions& opts) {
-  const int cores = opts.cores > 0 ? opts.cores : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int cores = opts.cores > 0
+                        ? opts.cores
+                        : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const int share = std::max(1, cores / std::max(1, opts.jobs));
   return std::clamp(requested, 1, share);
 }
 
 namespace {
-RunOutcome run_impl(const v1::Scene& scene, RunSink& sink, const Model* compiled, const RunOptions& opts);
+RunOutcome run_impl(const v1::Scene& scene, RunSink& sink, const Model* compiled,
+                    const RunOptions& opts);
 }  // namespace
 
 RunOutcome run_scene(const v1::Scene& scene, RunSink& sink, const RunOptions& opts) {
   return run_impl(scene, sink, nullptr, opts);
 }
 
-RunOutcome run_compiled(const v1::Scene& scene, const Model& m, RunSink& sink, const RunOptions& opts) {
+RunOutcome run_compiled(const v1::Scene& scene, const Model& m, RunSink& sink,
+                        const RunOptions& opts) {
   return run_impl(scene, sink, &m, opts);
 }
 
 namespace {
 
-RunOutcome run_impl(const v1::Scene& scene, RunSink& sink, const Model* compiled, const RunOptions& opts) {
+RunOutcome run_impl(const v1::Scene& scene, RunSink& sink, const Model* compiled,
+                    const RunOptions& opts) {
   RunOutcome out;
   const auto t_wall0 = std::chrono::steady_clock::now();
   // field checks, then compile once (it reports the physics checks)
@@ -161,7 +176,8 @@ RunOutcome run_impl(const v1::Scene& scene, RunSink& sink, const Model* compiled
     sample();
   }
   auto wall_now = [&] {
-    return wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t_wall0).count();
+    return wall_before +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t_wall0).count();
   };
   auto checkpoint = [&] {
     RunProgress p;
@@ -190,13 +206,26 @@ RunOutcome run_impl(const v1::Scene& scene, RunSink& sink, const Model* compiled
       }
     }
     if (s.t >= next_sample - 1e-3 * m.dt) sample();
-    if (s.t >= m.end_time - 1e-3 * m.dt) { stop = "end_time"; break; }
-    if (m.max_steps > 0 && s.step >= m.max_steps) { stop = "max_steps"; break; }
+    if (s.t >= m.end_time - 1e-3 * m.dt) {
+      stop = "end_time";
+      break;
+    }
+    if (m.max_steps > 0 && s.step >= m.max_steps) {
+      stop = "max_steps";
+      break;
+    }
     // the flow stage stops the surface at the cake top (the medium without cake)
     // (a last cake analysis: every solid the surface has pressed onto the cake is cake)
-    if (m.stop_surface_meets_cake && s.flow.surface_met_cake) { analysis_stage(m, s); stop = "surface_meets_cake"; break; }
+    if (m.stop_surface_meets_cake && s.flow.surface_met_cake) {
+      analysis_stage(m, s);
+      stop = "surface_meets_cake";
+      break;
+    }
     if (m.stop_min_rate_fraction > 0 && s.flow.u0 > 0 &&
-        s.flow.u < m.stop_min_rate_fraction * s.flow.u0) { stop = "min_rate"; break; }
+        s.flow.u < m.stop_min_rate_fraction * s.flow.u0) {
+      stop = "min_rate";
+      break;
+    }
     // a checkpoint between two steps: the state goes on from here exactly as it would
     if (sink.checkpoint_due()) checkpoint();
     // polled every step (an atomic load in the daemon's sink), so a cancel reaches even

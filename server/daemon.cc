@@ -36,31 +36,32 @@ Daemon::Daemon(DaemonOptions opts) {
     bool plaintext = false;
     creds.push_back(server_credentials(addrs.back(), opts.tls, opts.insecure, &plaintext));
     if (plaintext) {
-      spdlog::warn("--insecure: serving {} in plaintext to the network; anyone on the path "
-                   "can read and change calls{}",
-                   spec, opts.auth_tokens_file.empty() ? ", and there are no tokens" : "");
+      spdlog::warn(
+          "--insecure: serving {} in plaintext to the network; anyone on the path "
+          "can read and change calls{}",
+          spec, opts.auth_tokens_file.empty() ? ", and there are no tokens" : "");
     }
   }
   Authenticator auth;
   if (!opts.auth_tokens_file.empty()) {
     auto table = TokenTable::load(opts.auth_tokens_file);
-    spdlog::info("bearer tokens required ({} users from {})", table.size(),
-                 opts.auth_tokens_file);
+    spdlog::info("bearer tokens required ({} users from {})", table.size(), opts.auth_tokens_file);
     auth = Authenticator(std::move(table));
   } else {
     spdlog::info("no --auth-tokens: every caller may see, cancel and delete every job");
   }
   // only the lock holder may re-queue the jobs a dead daemon left RUNNING
   if (opts.db_path != ":memory:") lock_ = std::make_unique<DbLock>(opts.db_path);
-  store_ = std::make_unique<JobStore>(opts.db_path, std::max(1, opts.store_threads),
-                                      opts.max_attempts);
+  store_ =
+      std::make_unique<JobStore>(opts.db_path, std::max(1, opts.store_threads), opts.max_attempts);
   if (opts.db_max_bytes > 0) store_->set_max_bytes(opts.db_max_bytes);
   const auto& crashed = store_->crashed_on_open();
   for (const auto& id : store_->recovered_on_open()) {
     if (std::find(crashed.begin(), crashed.end(), id) != crashed.end()) {
-      spdlog::error("job {}: was RUNNING when the last daemon stopped, the {}th time in a row "
-                    "without a new checkpoint; FAILED (crashed the daemon {} times)",
-                    id, opts.max_attempts, opts.max_attempts);
+      spdlog::error(
+          "job {}: was RUNNING when the last daemon stopped, the {}th time in a row "
+          "without a new checkpoint; FAILED (crashed the daemon {} times)",
+          id, opts.max_attempts, opts.max_attempts);
     } else {
       spdlog::warn("job {}: was RUNNING when the last daemon stopped; re-queued", id);
     }
@@ -68,7 +69,8 @@ Daemon::Daemon(DaemonOptions opts) {
   if (opts.executor == "slurm") {
     runner_ = std::make_unique<SlurmExecutor>(*store_, hub_, opts.slurm);
   } else if (opts.executor == "local") {
-    runner_ = std::make_unique<JobRunner>(*store_, hub_, workers, opts.run, opts.checkpoint_every_s);
+    runner_ =
+        std::make_unique<JobRunner>(*store_, hub_, workers, opts.run, opts.checkpoint_every_s);
   } else {
     throw std::runtime_error("--executor: local or slurm (got " + opts.executor + ")");
   }
@@ -139,9 +141,10 @@ Daemon::Daemon(DaemonOptions opts) {
     if (!addrs[i].unix_socket && port_ == 0) port_ = ports[i];
     spdlog::info("serving {}{}", addrs[i].unix_socket ? "unix:" + addrs[i].path : addrs[i].spec,
                  addrs[i].unix_socket ? fmt::format(" (mode {:o})", opts.socket_mode)
-                 : opts.tls.enabled() ? (opts.tls.client_ca_file.empty() ? " (TLS)" : " (mutual TLS)")
-                 : addrs[i].loopback  ? " (loopback)"
-                                      : " (PLAINTEXT)");
+                 : opts.tls.enabled()
+                     ? (opts.tls.client_ca_file.empty() ? " (TLS)" : " (mutual TLS)")
+                 : addrs[i].loopback ? " (loopback)"
+                                     : " (PLAINTEXT)");
   }
   // health: the server as a whole ("") and the job service by name
   if (auto* health = server_->GetHealthCheckService())

@@ -26,19 +26,22 @@ std::string read_pid(int fd) {
 DbLock::DbLock(const std::string& db_path) : path_(db_path + ".lock") {
   fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0600);
   if (fd_ < 0)
-    throw std::runtime_error("cannot open the database lock " + path_ + ": " + std::strerror(errno));
+    throw std::runtime_error("cannot open the database lock " + path_ + ": " +
+                             std::strerror(errno));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const int err = errno;
     const std::string holder = read_pid(fd_);
     ::close(fd_);
     fd_ = -1;
     if (err == EWOULDBLOCK)
-      throw std::runtime_error("database " + db_path + " is in use by another magfiltd (pid " + holder +
-                               ", lock " + path_ + "); one daemon per database: stop it or use --db");
+      throw std::runtime_error("database " + db_path + " is in use by another magfiltd (pid " +
+                               holder + ", lock " + path_ +
+                               "); one daemon per database: stop it or use --db");
     throw std::runtime_error("cannot lock " + path_ + ": " + std::strerror(err));
   }
   const std::string pid = std::to_string(::getpid()) + "\n";
-  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
+  if (::ftruncate(fd_, 0) != 0 ||
+      ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
     // the lock is held; only the holder's pid in the message of a second daemon is lost
   }
 }

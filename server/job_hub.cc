@@ -58,8 +58,8 @@ JobChannel::Poll JobChannel::poll(int64_t next_seq, int64_t seen_version,
     if (next_seq < first_mem) {
       p.from_store = true;
     } else {
-      for (size_t i = size_t(next_seq - first_mem); i < buf_.size() && p.samples.size() < max_samples;
-           ++i) {
+      for (size_t i = size_t(next_seq - first_mem);
+           i < buf_.size() && p.samples.size() < max_samples; ++i) {
         p.samples.push_back(buf_[i]);
       }
     }

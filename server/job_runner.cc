@@ -62,8 +62,9 @@ class StoreSink : public RunSink {
     ++checkpoints_;
     if (shutdown_.load()) {
       shutdown_checkpoint_ = true;
-      spdlog::info("job {}: checkpoint at step {} (t = {:.6g} s) before shutdown, {:.3f} s", ch_->id(),
-                   mark.step, mark.t_s, std::chrono::duration<double>(last_flush_ - t0).count());
+      spdlog::info("job {}: checkpoint at step {} (t = {:.6g} s) before shutdown, {:.3f} s",
+                   ch_->id(), mark.step, mark.t_s,
+                   std::chrono::duration<double>(last_flush_ - t0).count());
     } else {
       spdlog::debug("job {}: checkpoint at step {} (t = {:.6g} s)", ch_->id(), mark.step, mark.t_s);
     }
@@ -263,9 +264,10 @@ void JobRunner::run_job(const std::string& id, const std::shared_ptr<Control>& c
   if (!job) return;
   const auto& parts = job->scene().particles();
   spdlog::info("job {}: running ({}, end {} s)", id,
-               parts.explicit__size() > 0 ? std::to_string(parts.explicit__size()) + " listed particles"
-               : parts.count() > 0        ? std::to_string(parts.count()) + " particles requested"
-                                          : "particles from the solids volume fraction",
+               parts.explicit__size() > 0
+                   ? std::to_string(parts.explicit__size()) + " listed particles"
+               : parts.count() > 0 ? std::to_string(parts.count()) + " particles requested"
+                                   : "particles from the solids volume fraction",
                job->scene().stop().end_time_s());
   ch->publish_job(*job, false);
 
@@ -332,9 +334,10 @@ void JobRunner::run_job(const std::string& id, const std::shared_ptr<Control>& c
     } catch (const std::exception& e2) {
       // nothing can be written: watchers still learn the outcome; the row stays RUNNING
       // and the job is re-queued at the next start.
-      spdlog::error("job {}: cannot record its failure either ({}); it re-runs at the next "
-                    "start",
-                    id, e2.what());
+      spdlog::error(
+          "job {}: cannot record its failure either ({}); it re-runs at the next "
+          "start",
+          id, e2.what());
       unsaved = job;
       unsaved->clear_scene();
       unsaved->set_state(v1::FAILED);
@@ -345,8 +348,8 @@ void JobRunner::run_job(const std::string& id, const std::shared_ptr<Control>& c
     spdlog::warn("job {}: FAILED after {} samples: {}", id, sink.samples(), out.error);
   } else {
     spdlog::info("job {}: {} after {} samples ({} s simulated; this run computed steps {} to {})",
-                 id, v1::JobState_Name(state), sink.samples(), out.result.t_end_s(),
-                 out.start_step, out.result.steps());
+                 id, v1::JobState_Name(state), sink.samples(), out.result.t_end_s(), out.start_step,
+                 out.result.steps());
   }
   publish_final(id, unsaved);
 }

@@ -11,9 +11,9 @@
 #include <google/protobuf/util/time_util.h>
 #include <spdlog/spdlog.h>
 
+#include "core/api.h"
 #include "core/model/compile.h"
 #include "core/model/estimate.h"
-#include "core/api.h"
 #include "core/utf8.h"
 #include "io/proto_json.h"
 #include "io/sha256.h"
@@ -56,9 +56,9 @@ Status permission_denied(const Caller& who, const std::string& id, const std::st
 Status check_id(const std::string& id) {
   if (id.empty()) return Status(StatusCode::INVALID_ARGUMENT, "id: required");
   if (id.size() > 64) {
-    return Status(StatusCode::INVALID_ARGUMENT,
-                  "id: at most 64 characters (got " + std::to_string(id.size()) +
-                      "); job ids are 16 hex digits");
+    return Status(StatusCode::INVALID_ARGUMENT, "id: at most 64 characters (got " +
+                                                    std::to_string(id.size()) +
+                                                    "); job ids are 16 hex digits");
   }
   return Status::OK;
 }

@@ -146,7 +146,9 @@ void JobStore::recover_interrupted() {
   cancel.bind(1, int64_t(v1::CANCELLED)).bind(2, now_us()).bind(3, int64_t(v1::RUNNING)).run();
   // a job that crashed max_attempts runs in a row without writing a checkpoint (its
   // own fault, most likely) fails instead of taking the next daemon down too.
-  auto& crashed = db_.prepare("SELECT id FROM jobs WHERE state = ?1 AND executor <> 'slurm' AND attempts - progress_attempt >= ?2 ORDER BY n");
+  auto& crashed = db_.prepare(
+      "SELECT id FROM jobs WHERE state = ?1 AND executor <> 'slurm' AND attempts - "
+      "progress_attempt >= ?2 ORDER BY n");
   crashed.bind(1, int64_t(v1::RUNNING)).bind(2, int64_t(max_attempts_));
   while (crashed.step()) crashed_.push_back(crashed.col_text(0));
   crashed.reset();
@@ -169,12 +171,14 @@ void JobStore::recover_interrupted() {
   while (running.step()) ids.push_back(running.col_text(0));
   running.reset();
   for (const auto& id : ids) db_.prepare(kDeleteBeyondCheckpoint).bind(1, id).run();
-  auto& requeue =
-      db_.prepare("UPDATE jobs SET state = ?1, start_us = NULL WHERE state = ?2 AND "
-                  "executor <> 'slurm'");
+  auto& requeue = db_.prepare(
+      "UPDATE jobs SET state = ?1, start_us = NULL WHERE state = ?2 AND "
+      "executor <> 'slurm'");
   requeue.bind(1, int64_t(v1::QUEUED)).bind(2, int64_t(v1::RUNNING)).run();
   // checkpoints of jobs that are final now (a cancel that won) are of no use
-  db_.prepare("DELETE FROM checkpoints WHERE job_id IN (SELECT id FROM jobs WHERE state NOT IN (?1, ?2))")
+  db_.prepare(
+         "DELETE FROM checkpoints WHERE job_id IN (SELECT id FROM jobs WHERE state NOT IN (?1, "
+         "?2))")
       .bind(1, int64_t(v1::QUEUED))
       .bind(2, int64_t(v1::RUNNING))
       .run();

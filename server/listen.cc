@@ -68,7 +68,8 @@ std::shared_ptr<grpc::ServerCredentials> server_credentials(const ListenAddress&
     grpc::SslServerCredentialsOptions o(
         tls.client_ca_file.empty() ? GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE
                                    : GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY);
-    if (!tls.client_ca_file.empty()) o.pem_root_certs = read_pem(tls.client_ca_file, "--tls-client-ca");
+    if (!tls.client_ca_file.empty())
+      o.pem_root_certs = read_pem(tls.client_ca_file, "--tls-client-ca");
     o.pem_key_cert_pairs.push_back(
         {read_pem(tls.key_file, "--tls-key"), read_pem(tls.cert_file, "--tls-cert")});
     return grpc::SslServerCredentials(o);

@@ -23,10 +23,10 @@ struct TlsOptions {
 };
 
 struct ListenAddress {
-  std::string spec;   // as given
+  std::string spec;  // as given
   bool unix_socket = false;
-  std::string path;   // unix_socket: the socket file
-  std::string host;   // TCP: host without brackets
+  std::string path;  // unix_socket: the socket file
+  std::string host;  // TCP: host without brackets
   bool loopback = false;
 };
 

@@ -10,9 +10,9 @@
 #include <iostream>
 #include <thread>
 
-#include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include "server/backup.h"
 #include "server/daemon.h"
@@ -215,8 +215,8 @@ int main(int argc, char** argv) {
   if (*backup) {
     try {
       auto r = magfilt::backup_database(opts.db_path, backup_path);
-      spdlog::info("backup: {} -> {} ({} pages, integrity {})", opts.db_path, backup_path,
-                   r.pages, r.integrity);
+      spdlog::info("backup: {} -> {} ({} pages, integrity {})", opts.db_path, backup_path, r.pages,
+                   r.integrity);
       return r.integrity == "ok" ? 0 : 1;
     } catch (const std::exception& e) {
       spdlog::critical("backup: {}", e.what());

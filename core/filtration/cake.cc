@@ -24,8 +24,7 @@ void grow(std::vector<T>& v, size_t n) {
 
 // exact windowed solid fraction phi_W(z) of the selected spheres (cake.h), window clipped
 // at the medium
-double window_fraction(const SphereSet& s, double area, double wall_z, double window,
-                       double z) {
+double window_fraction(const SphereSet& s, double area, double wall_z, double window, double z) {
   const double lo = std::max(z - 0.5 * window, wall_z);
   return solid_volume_between(s, lo, z + 0.5 * window) / (area * window);
 }
@@ -141,8 +140,8 @@ CakeResult detect_cake(const CakeInput& in, const CakeParams& p, CakeScratch& sc
 
   // height from the windowed solid fraction, porosity below it
   const SphereSet s{std::span<const double>(sc.z.data(), n), in.r, in_cake};
-  res.height = cake_height(s, in.lx, in.ly, p.wall_z, p.window_rel * res.mean_diameter,
-                           p.threshold, p.slabs_per_window, sc);
+  res.height = cake_height(s, in.lx, in.ly, p.wall_z, p.window_rel * res.mean_diameter, p.threshold,
+                           p.slabs_per_window, sc);
   if (res.height > 0.0)
     res.porosity = porosity_between(s, in.lx, in.ly, p.wall_z, p.wall_z + res.height);
   return res;

@@ -40,7 +40,7 @@ namespace magfilt::filtration {
 struct ContactGraph {
   std::span<const int> offset;  // n + 1
   std::span<const int> j;
-  std::span<const int> ids;     // empty, or n
+  std::span<const int> ids;  // empty, or n
 };
 
 struct CakeInput {
@@ -48,12 +48,12 @@ struct CakeInput {
   std::span<const Eigen::Vector3d> v;  // velocities [m/s] (may be empty if max_speed is inf)
   std::span<const double> r;           // radii [m]
   ContactGraph contacts;
-  double lx = 0, ly = 0;               // periodic box [m]
+  double lx = 0, ly = 0;  // periodic box [m]
 };
 
 struct CakeParams {
-  double wall_z = 0;         // filter medium plane [m]
-  double wall_tol = 0;       // touches the medium if z - r <= wall_z + wall_tol [m]
+  double wall_z = 0;    // filter medium plane [m]
+  double wall_tol = 0;  // touches the medium if z - r <= wall_z + wall_tol [m]
   // < 0: every listed pair is a contact. >= 0: a listed pair counts only if its surface
   // gap (minimum image in x, y) is <= gap_tol [m] (use with a neighbour list with skin).
   double gap_tol = -1;
@@ -74,12 +74,12 @@ struct CakeScratch {
 };
 
 struct CakeResult {
-  int count = 0;            // cake particles
-  double height = 0;        // h_c above wall_z [m] (0 without cake)
-  double porosity = 1;      // 1 - V_solid,cake in [wall_z, wall_z + h_c] / (A h_c)
-  double solid_volume = 0;  // of all cake particles [m^3]
-  double mean_diameter = 0; // number mean of cake particles [m]
-  double top = 0;           // highest cake particle top z + r, above wall_z [m]
+  int count = 0;             // cake particles
+  double height = 0;         // h_c above wall_z [m] (0 without cake)
+  double porosity = 1;       // 1 - V_solid,cake in [wall_z, wall_z + h_c] / (A h_c)
+  double solid_volume = 0;   // of all cake particles [m^3]
+  double mean_diameter = 0;  // number mean of cake particles [m]
+  double top = 0;            // highest cake particle top z + r, above wall_z [m]
 };
 
 // flags in_cake[i] (size n) and returns the cake summary.

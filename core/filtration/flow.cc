@@ -16,8 +16,8 @@ double specific_cake_resistance(double eps, double d, double rho_s, const Kozeny
   return kc.constant() * (1.0 - eps) / (rho_s * d * d * eps * eps * eps);
 }
 
-double cake_resistance(std::span<const double> eps, std::span<const double> d, double z0,
-                       double dz, double z_top, const ResistanceParams& p) {
+double cake_resistance(std::span<const double> eps, std::span<const double> d, double z0, double dz,
+                       double z_top, const ResistanceParams& p) {
   const size_t n = std::min(eps.size(), d.size());
   double r = 0.0;
   for (size_t k = 0; k < n; ++k) {

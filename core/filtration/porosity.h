@@ -52,8 +52,7 @@ void porosity_profile(const SphereSet& s, double lx, double ly, const Slabs& sla
 double solid_volume_between(const SphereSet& s, double z_lo, double z_hi);
 
 // overall porosity between z_lo and z_hi: 1 - V_solid / (lx ly (z_hi - z_lo)).
-inline double porosity_between(const SphereSet& s, double lx, double ly, double z_lo,
-                               double z_hi) {
+inline double porosity_between(const SphereSet& s, double lx, double ly, double z_lo, double z_hi) {
   return 1.0 - solid_volume_between(s, z_lo, z_hi) / (lx * ly * (z_hi - z_lo));
 }
 

@@ -55,7 +55,8 @@ v1::Result ResultBuilder::finish(const State& s, const std::string& stop_reason,
     a->set_cutoff_force_error(t.cutoff_error);
     a->set_every(t.every);
   }
-  for (const auto& [key, value] : term_metrics(m, s)) (*r.mutable_metrics())[key] = value;  // model/term_registry.h
+  for (const auto& [key, value] : term_metrics(m, s))
+    (*r.mutable_metrics())[key] = value;  // model/term_registry.h
   r.set_wall_time_s(wall);
   r.set_particle_steps_per_s(wall > 0 ? static_cast<double>(m.n) * s.step / wall : 0);
 
@@ -68,7 +69,8 @@ v1::Result ResultBuilder::finish(const State& s, const std::string& stop_reason,
     solid_volume += m.mass[i] / m.rho_s;
     if (i < static_cast<int>(s.in_cake.size()) && s.in_cake[i]) cake_mass += m.mass[i];
     const double z = s.x[i].z();
-    if (!std::isfinite(z) || z < 0 || z > std::max(m.liquid_height0, f.liquid_height) + m.radius[i]) ++outside;
+    if (!std::isfinite(z) || z < 0 || z > std::max(m.liquid_height0, f.liquid_height) + m.radius[i])
+      ++outside;
   }
   mx["cake_mass_kg"] = cake_mass;
   mx["solids_mass_kg"] = total_mass;
@@ -90,10 +92,10 @@ v1::Result ResultBuilder::finish(const State& s, const std::string& stop_reason,
   if (f.surface_met_cake) mx["surface_meets_cake_time_s"] = t_form;
   const double v_end = f.filtrate_volume;
 
-  // ruth's c = solids mass deposited per filtrate volume (docs/physics.md §6.3): the cake mass over the
-  // filtrate at the end. when every particle is in the cake this equals
-  // M / (A (H_0 - h_c)), the feed's solids per liquid that leaves; the feed concentration
-  // per liquid volume M / (A H_0 - V_s) is lower by the liquid the cake retains.
+  // ruth's c = solids mass deposited per filtrate volume (docs/physics.md §6.3): the cake mass over
+  // the filtrate at the end. when every particle is in the cake this equals M / (A (H_0 - h_c)),
+  // the feed's solids per liquid that leaves; the feed concentration per liquid volume M / (A H_0 -
+  // V_s) is lower by the liquid the cake retains.
   const double c = v_end > 0 ? cake_mass / v_end : 0;
   mx["ruth_c_kg_per_m3"] = c;
   if (area * m.liquid_height0 > solid_volume)
@@ -104,8 +106,8 @@ v1::Result ResultBuilder::finish(const State& s, const std::string& stop_reason,
   for (double& tk : t) tk = std::min(tk, t_form);
 
   if (m.flow.kind == FlowKind::kConstantPressure) {
-    // ruth line t/V = a V + b fitted to the simulated V(t) (docs/physics.md §6.3). the first tenth of the
-    // filtration time is left out, as in practice: the first layer on the flat medium is
+    // ruth line t/V = a V + b fitted to the simulated V(t) (docs/physics.md §6.3). the first tenth
+    // of the filtration time is left out, as in practice: the first layer on the flat medium is
     // incomplete and looser than the cake above it, so R_c is not yet proportional to V
     filtration::RuthFitParams rp;
     rp.skip_fraction = kRuthSkipFraction;
@@ -154,7 +156,8 @@ v1::Result ResultBuilder::finish(const State& s, const std::string& stop_reason,
   }
   mx["cake_porosity_bulk"] = eps_bulk;
   if (f.cake_particles > 0 && f.cake_porosity > 0 && f.cake_porosity < 1) {
-    r.set_alpha_kozeny_carman_m_per_kg(filtration::specific_cake_resistance(eps_bulk, m.d_mean, m.rho_s, kc));
+    r.set_alpha_kozeny_carman_m_per_kg(
+        filtration::specific_cake_resistance(eps_bulk, m.d_mean, m.rho_s, kc));
     mx["alpha_kozeny_carman_overall_m_per_kg"] =
         filtration::specific_cake_resistance(f.cake_porosity, m.d_mean, m.rho_s, kc);
     // the alpha the layered resistance actually integrated: R_c / (cake mass per area)

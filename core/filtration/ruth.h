@@ -24,10 +24,10 @@ enum class RuthFitStatus {
 struct RuthFit {
   RuthFitStatus status = RuthFitStatus::kTooFewPoints;
   bool ok() const { return status == RuthFitStatus::kOk; }
-  double a = 0;   // slope [s/m^6]
-  double b = 0;   // intercept [s/m^3]
-  double r2 = 0;  // coefficient of determination of t/V (1 if t/V is constant to 1e-12)
-  int n_used = 0; // samples in the fit
+  double a = 0;    // slope [s/m^6]
+  double b = 0;    // intercept [s/m^3]
+  double r2 = 0;   // coefficient of determination of t/V (1 if t/V is constant to 1e-12)
+  int n_used = 0;  // samples in the fit
 };
 
 // ordinary least squares of y = t/V on x = V (centred normal equations, solved with a
@@ -39,8 +39,8 @@ struct RuthCake {
   double r_m = 0;    // medium resistance R_m = b A dp / eta [1/m]
 };
 
-// inverts a and b (docs/physics.md §6.3, ruth's law). area A [m^2], dp [Pa], eta [Pa s], c = solids mass
-// per filtrate volume [kg/m^3].
+// inverts a and b (docs/physics.md §6.3, ruth's law). area A [m^2], dp [Pa], eta [Pa s], c = solids
+// mass per filtrate volume [kg/m^3].
 inline RuthCake ruth_cake(const RuthFit& f, double area, double dp, double eta, double c) {
   return {2.0 * f.a * area * area * dp / (eta * c), f.b * area * dp / eta};
 }

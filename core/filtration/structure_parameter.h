@@ -1,8 +1,8 @@
 // structure_parameter.h: energy ratio of drag to magnetic dipole energy (paper eq. 8,
 // docs/physics.md §7 final form): E_S = E_hyd / E_m,dip = 432 eta v / (mu_0 rho_s^2 M^2 d), with
 // E_hyd = 3 pi eta d^2 v and E_m,dip = pi mu_0 rho_s^2 M^2 d^3 / 144 (the paper's middle
-// expression has a stray pi; its final form is right, docs/physics.md §7). E_S < 1 ordered, 1-10 partly
-// structured, > 10 unstructured. diverges at zero field (paper section 4, fig. 6).
+// expression has a stray pi; its final form is right, docs/physics.md §7). E_S < 1 ordered, 1-10
+// partly structured, > 10 unstructured. diverges at zero field (paper section 4, fig. 6).
 #pragma once
 
 #include <limits>

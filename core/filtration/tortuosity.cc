@@ -29,8 +29,8 @@ int build_steps(int neighbours, double hx, double hy, double hz, double unit,
         // skip zero and repeated steps like (2,0,0), (2,2,0), (2,2,2)
         if (std::gcd(std::gcd(std::abs(di), std::abs(dj)), std::abs(dk)) != 1) continue;
         Step s{di, dj, dk, 0.f, 0, {}};
-        s.w = static_cast<float>(std::sqrt(di * di * hx * hx + dj * dj * hy * hy +
-                                           dk * dk * hz * hz) / unit);
+        s.w = static_cast<float>(
+            std::sqrt(di * di * hx * hx + dj * dj * hy * hy + dk * dk * hz * hz) / unit);
         if (std::max({std::abs(di), std::abs(dj), std::abs(dk)}) == 2) {
           // voxels at floor/ceil of the midpoint offset/2 in each odd component
           const std::array<int, 3> o{di, dj, dk};
@@ -85,7 +85,8 @@ void propagate(TortuosityScratch& sc, std::vector<float>& dist, int k_src, int n
         const Step& st = steps[s];
         const int k2 = k + st.dk;
         if (k2 < 0 || k2 >= nz) continue;
-        const size_t v = static_cast<size_t>(k2) * nxy + wrap(j + st.dj, ny) * nx + wrap(i + st.di, nx);
+        const size_t v =
+            static_cast<size_t>(k2) * nxy + wrap(j + st.dj, ny) * nx + wrap(i + st.di, nx);
         if (sc.flag[v] != 0) continue;
         const float nd = du + st.w;
         if (!(nd < dist[v])) continue;
@@ -175,7 +176,8 @@ TortuosityResult tortuosity(const TortuosityInput& in, const TortuosityParams& p
   if (sc.buckets.size() < nb) sc.buckets.resize(nb);
 
   // shortest pore paths from the bottom face (and from the top face for the volume mean)
-  propagate(sc, sc.dist, 0, nx, ny, nz, steps, n_steps, nb, static_cast<float>(0.5 * res.hz / unit));
+  propagate(sc, sc.dist, 0, nx, ny, nz, steps, n_steps, nb,
+            static_cast<float>(0.5 * res.hz / unit));
 
   // top layer: path length to the top face = dist + hz/2; mean over connected voxels
   double sum = 0;

@@ -6,11 +6,11 @@
 // centre to face). for each pore voxel of the top layer that is reached, its path length
 // to the top face is dist + hz/2; L_eff is the mean over those voxels, tau = L_eff / h.
 // L_eff is the shortest pore path (geometric tortuosity), not a flow-weighted streamline.
-// caution when it enters kozeny-carman (k_K = k0 tau^2, docs/physics.md §6.2): the 180 = 36 * 2.5 * 2
-// assumes carman's hydraulic tau = sqrt2. the shortest-path tau of a random monodisperse
-// packing at eps 0.40 measures ~1.04-1.07 here (test TortuosityOfRandomPackingInRange), so
-// k0 tau^2 with it gives ~100 instead of 180. use it relative to a reference (e.g. scale
-// sqrt2 by tau / tau(B = 0)) rather than in place of sqrt2.
+// caution when it enters kozeny-carman (k_K = k0 tau^2, docs/physics.md §6.2): the 180 = 36 * 2.5 *
+// 2 assumes carman's hydraulic tau = sqrt2. the shortest-path tau of a random monodisperse packing
+// at eps 0.40 measures ~1.04-1.07 here (test TortuosityOfRandomPackingInRange), so k0 tau^2 with it
+// gives ~100 instead of 180. use it relative to a reference (e.g. scale sqrt2 by tau / tau(B = 0))
+// rather than in place of sqrt2.
 //
 // metrication: dijkstra on a lattice measures paths made of lattice steps. with the 26
 // neighbours of the 3x3x3 cube (steps 1, sqrt2, sqrt3 voxels) a straight path along an
@@ -64,25 +64,25 @@ enum class TortuosityStatus {
 struct TortuosityResult {
   TortuosityStatus status = TortuosityStatus::kBadInput;
   bool ok() const { return status == TortuosityStatus::kOk; }
-  double tau = 0;              // L_eff / h
-  double mean_path = 0;        // L_eff [m]
-  double height = 0;           // h = z_top - z_bottom [m]
+  double tau = 0;                 // L_eff / h
+  double mean_path = 0;           // L_eff [m]
+  double height = 0;              // h = z_top - z_bottom [m]
   double hx = 0, hy = 0, hz = 0;  // voxel edges [m] (box divided evenly, ~cubic)
   int nx = 0, ny = 0, nz = 0;
-  int n_paths = 0;             // top pore voxels connected to the bottom (paths averaged)
-  int n_top_pore = 0;          // top pore voxels
+  int n_paths = 0;                // top pore voxels connected to the bottom (paths averaged)
+  int n_top_pore = 0;             // top pore voxels
   double connected_fraction = 0;  // n_paths / n_top_pore
-  double voxel_porosity = 0;   // pore voxels / all voxels
+  double voxel_porosity = 0;      // pore voxels / all voxels
   // full_volume only: mean over every pore voxel v connected to both faces of
   // (d_bottom(v) + d_top(v)) / h, the length of the shortest path through v. counts dead
   // ends and side pores, so tau_volume >= tau (both coincide for straight channels).
   double tau_volume = 0;
-  int64_t n_volume = 0;        // voxels in that mean
+  int64_t n_volume = 0;  // voxels in that mean
 };
 
 struct TortuosityScratch {
-  std::vector<uint8_t> flag;  // 0 pore, 1 solid, 2 settled pore
-  std::vector<float> dist;    // from the bottom face, in units of the shortest step
+  std::vector<uint8_t> flag;    // 0 pore, 1 solid, 2 settled pore
+  std::vector<float> dist;      // from the bottom face, in units of the shortest step
   std::vector<float> dist_top;  // from the top face (full_volume only)
   std::vector<std::vector<uint32_t>> buckets;
 };
@@ -90,8 +90,8 @@ struct TortuosityScratch {
 TortuosityResult tortuosity(const TortuosityInput& in, const TortuosityParams& p,
                             TortuosityScratch& scratch);
 
-// how a measured geometric tortuosity enters kozeny-carman (k_K = k0 tau^2, docs/physics.md §6.2): the
-// 180 = 36 * 2.5 * 2 holds for carman's hydraulic tau = sqrt2 of a random bed, whose
+// how a measured geometric tortuosity enters kozeny-carman (k_K = k0 tau^2, docs/physics.md §6.2):
+// the 180 = 36 * 2.5 * 2 holds for carman's hydraulic tau = sqrt2 of a random bed, whose
 // shortest-path tau measures kRandomBedGeometricTortuosity with this method (98
 // neighbours, d/10 voxels; TortuosityOfRandomPackingInRange reads 1.04-1.07 at eps 0.40).
 // the measured value therefore scales the hydraulic reference:

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-namespace magfilt::forces::detail {
+namespace magfilt::laws::detail {
 
 // smallest h >= 0 with f(h) <= target for f positive, continuous and non-increasing on
 // [0, inf). returns 0 when f(0) <= target already. `scale` is the length over which f
@@ -22,9 +22,12 @@ double first_gap_below(F f, double target, double scale) {
   // bisect: invariant f(lo) > target >= f(hi)
   for (int k = 0; k < 200 && hi - lo > 1e-14 * hi; ++k) {
     const double mid = 0.5 * (lo + hi);
-    if (f(mid) > target) lo = mid; else hi = mid;
+    if (f(mid) > target)
+      lo = mid;
+    else
+      hi = mid;
   }
   return hi;
 }
 
-}  // namespace magfilt::forces::detail
+}  // namespace magfilt::laws::detail

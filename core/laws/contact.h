@@ -11,15 +11,15 @@
 #include "core/laws/constants.h"
 #include "core/model/model.h"
 
-namespace magfilt::forces {
+namespace magfilt::laws {
 
 // geometry and motion of one contact, seen from particle i.
 struct ContactKinematics {
-  double overlap;          // lambda = a_i + a_j - r > 0 [m]
-  Eigen::Vector3d n;       // unit normal from j to i
-  Eigen::Vector3d v_rel;   // velocity of i's contact point relative to j's [m/s]
-  double m_eff;            // reduced mass m* [kg]
-  double r_eff;            // reduced radius R* [m]
+  double overlap;         // lambda = a_i + a_j - r > 0 [m]
+  Eigen::Vector3d n;      // unit normal from j to i
+  Eigen::Vector3d v_rel;  // velocity of i's contact point relative to j's [m/s]
+  double m_eff;           // reduced mass m* [kg]
+  double r_eff;           // reduced radius R* [m]
 };
 
 // damping parameter of the restitution coefficient e (docs/physics.md §4.3):
@@ -34,19 +34,18 @@ inline double normal_stiffness(const ContactModel& c, double r_eff) {
   return c.hertz_material ? (4.0 / 3.0) * c.e_star * std::sqrt(r_eff) : c.kn_const;
 }
 
-// normal force magnitude (paper eq. 9 with the damping of docs/physics.md §4.3): positive pushes i away.
-// eta_n = -2 sqrt(5/6) beta sqrt(m* S_n), S_n = dF/dlambda = 1.5 k_n sqrt(lambda)
-// (Antypov & Elliott 2011: gives the restitution e exactly for this model).
-// not clamped at F_n >= 0: near the end of the rebound the damping term outweighs the
-// spring and the force turns slightly attractive until the overlap closes. the e mapping
-// above holds for exactly this unclamped law (rebound e = 0.5000, 0.2000 for e = 0.5,
-// 0.2 by RK4 of the scalar ODE; clamping F_n >= 0 gives 0.550 and 0.325 instead, and
-// shortens the contact), so the clamp is left out (contact_collision_test.cc).
-// the same law holds against the walls with m* = m_i, R* = a_i: e is independent of m*,
-// R*, k_n and the impact speed for this damping, so the wall restitution is e too.
-// always_inline (also tangential_force): called once per contact in the pair loop, where
-// gcc otherwise kept tangential_force out of line (profile: 18 % of a settling run in the
-// call alone); inlining changes no arithmetic (-ffp-contract=off), so results are identical.
+// normal force magnitude (paper eq. 9 with the damping of docs/physics.md §4.3): positive pushes i
+// away. eta_n = -2 sqrt(5/6) beta sqrt(m* S_n), S_n = dF/dlambda = 1.5 k_n sqrt(lambda) (Antypov &
+// Elliott 2011: gives the restitution e exactly for this model). not clamped at F_n >= 0: near the
+// end of the rebound the damping term outweighs the spring and the force turns slightly attractive
+// until the overlap closes. the e mapping above holds for exactly this unclamped law (rebound e =
+// 0.5000, 0.2000 for e = 0.5, 0.2 by RK4 of the scalar ODE; clamping F_n >= 0 gives 0.550 and 0.325
+// instead, and shortens the contact), so the clamp is left out (contact_collision_test.cc). the
+// same law holds against the walls with m* = m_i, R* = a_i: e is independent of m*, R*, k_n and the
+// impact speed for this damping, so the wall restitution is e too. always_inline (also
+// tangential_force): called once per contact in the pair loop, where gcc otherwise kept
+// tangential_force out of line (profile: 18 % of a settling run in the call alone); inlining
+// changes no arithmetic (-ffp-contract=off), so results are identical.
 [[gnu::always_inline]] inline double normal_force(const ContactModel& c, const ContactKinematics& k,
                                                   double* kn_out = nullptr) {
   const double kn = normal_stiffness(c, k.r_eff);
@@ -69,9 +68,9 @@ inline double tangential_stiffness(const ContactModel& c, const ContactKinematic
 // slide: F_t = -mu_d |F_n| t_hat (eq. 16), xi reset to the spring length that carries it.
 // with commit == false the history is read but not changed (predictor evaluations).
 [[gnu::always_inline]] inline Eigen::Vector3d tangential_force(const ContactModel& c,
-                                                               const ContactKinematics& k, double fn,
-                                                               double dt, Eigen::Vector3d& xi,
-                                                               bool commit) {
+                                                               const ContactKinematics& k,
+                                                               double fn, double dt,
+                                                               Eigen::Vector3d& xi, bool commit) {
   const Eigen::Vector3d vt = k.v_rel - k.v_rel.dot(k.n) * k.n;
   // keep the spring in the current tangent plane (rotate with the contact), then extend
   Eigen::Vector3d x = xi - xi.dot(k.n) * k.n;
@@ -92,4 +91,4 @@ inline double tangential_stiffness(const ContactModel& c, const ContactKinematic
   return ft;
 }
 
-}  // namespace magfilt::forces
+}  // namespace magfilt::laws

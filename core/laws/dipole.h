@@ -13,11 +13,13 @@
 
 #include "core/laws/constants.h"
 
-namespace magfilt::forces {
+namespace magfilt::laws {
 
 // force on i [N] from pre-normalised data: n = r_ij/r (unit), inv_r = 1/r.
-[[gnu::always_inline]] inline Eigen::Vector3d dipole_force_unit(const Eigen::Vector3d& mi, const Eigen::Vector3d& mj,
-                                         const Eigen::Vector3d& n, double inv_r) {
+[[gnu::always_inline]] inline Eigen::Vector3d dipole_force_unit(const Eigen::Vector3d& mi,
+                                                                const Eigen::Vector3d& mj,
+                                                                const Eigen::Vector3d& n,
+                                                                double inv_r) {
   const double inv_r2 = inv_r * inv_r;
   const double pref = 3.0 * phys::mu_0 / (4.0 * phys::pi) * inv_r2 * inv_r2;
   const double a = mj.dot(n), b = mi.dot(n), c = mi.dot(mj);
@@ -26,7 +28,8 @@ namespace magfilt::forces {
 }
 
 // force on i [N]; rij = x_i - x_j.
-[[gnu::always_inline]] inline Eigen::Vector3d dipole_force(const Eigen::Vector3d& mi, const Eigen::Vector3d& mj,
+[[gnu::always_inline]] inline Eigen::Vector3d dipole_force(const Eigen::Vector3d& mi,
+                                                           const Eigen::Vector3d& mj,
                                                            const Eigen::Vector3d& rij) {
   const double inv_r = 1.0 / std::sqrt(rij.squaredNorm());
   return dipole_force_unit(mi, mj, rij * inv_r, inv_r);
@@ -34,7 +37,8 @@ namespace magfilt::forces {
 
 // force on i [N] when both moments lie along one unit direction m_hat (FIXED model:
 // every moment along the applied field), magnitudes mi, mj [A m^2]:
-//   F = 3 mu_0 mi mj/(4 pi r^4) [2 (m_hat.n) m_hat + (1 - 5 (m_hat.n)^2) n]   (docs/physics.md §3.4)
+//   F = 3 mu_0 mi mj/(4 pi r^4) [2 (m_hat.n) m_hat + (1 - 5 (m_hat.n)^2) n]   (docs/physics.md
+//   §3.4)
 inline Eigen::Vector3d dipole_force(const Eigen::Vector3d& m_hat, double mi, double mj,
                                     const Eigen::Vector3d& rij) {
   const double inv_r2 = 1.0 / rij.squaredNorm();
@@ -80,8 +84,8 @@ inline double head_to_tail_energy(double mi, double mj, double r) {
 }
 
 // the largest dipole force between two moments of magnitude m_ref at distance r is the
-// head-to-tail one, 6 mu_0 m^2/(4 pi r^4) (docs/physics.md §3.6). the cut-off [m, centre distance] is
-// where it equals rel_tol * f_ref; beyond it every single pair force is below that.
+// head-to-tail one, 6 mu_0 m^2/(4 pi r^4) (docs/physics.md §3.6). the cut-off [m, centre distance]
+// is where it equals rel_tol * f_ref; beyond it every single pair force is below that.
 inline double dipole_cutoff(double m_ref, double f_ref, double rel_tol) {
   const double k = head_to_tail_k(m_ref, m_ref);
   return std::sqrt(std::sqrt(k / (rel_tol * f_ref)));
@@ -111,4 +115,4 @@ inline double dipole_truncation_rms(double m_ref, double n_p, double r_cut) {
   return std::sqrt(4.0 * phys::pi * n_p * k * k / (15.0 * r5));
 }
 
-}  // namespace magfilt::forces
+}  // namespace magfilt::laws

@@ -5,8 +5,8 @@
 // would turn attractive for kappa r > 1). these evaluators implement the corrected form:
 //   V(r) = C (d_i d_j/4) exp(-kappa h)/r                         (docs/physics.md §3.1)
 //   F(r) = C (d_i d_j/4) (1/r^2 + kappa/r) exp(-kappa h) n_ij    (= -dV/dr)
-//   C    = 128 pi N_A c_ion k T gamma_i gamma_j/kappa^2          (paper eq. 5, docs/physics.md §3.1)
-//   gamma = tanh(z e psi_0/(4 k T)),  kappa^-1 = sqrt(eps_r eps_0 k T/(2 N_A e^2 z^2 c_ion))
+//   C    = 128 pi N_A c_ion k T gamma_i gamma_j/kappa^2          (paper eq. 5, docs/physics.md
+//   §3.1) gamma = tanh(z e psi_0/(4 k T)),  kappa^-1 = sqrt(eps_r eps_0 k T/(2 N_A e^2 z^2 c_ion))
 // with h = r - (a_i + a_j) the surface gap and d_i d_j/4 = a_i a_j.
 #pragma once
 
@@ -15,7 +15,7 @@
 #include "core/laws/bisect.h"
 #include "core/laws/constants.h"
 
-namespace magfilt::forces {
+namespace magfilt::laws {
 
 struct DoubleLayerParams {
   double C = 0;      // prefactor 128 pi N_A c k T gamma^2/kappa^2 [J/m]
@@ -57,11 +57,10 @@ inline double energy(const DoubleLayerParams& p, double ai, double aj, double r)
 // surface gap h [m] beyond which |F| < rel_tol * f_ref for two spheres of radius a_ref.
 // |F(h)| decreases monotonically in h, so the crossing is found by bisection; 0 when the
 // force at contact is already below the tolerance (or there is no double layer).
-inline double cutoff_gap(const DoubleLayerParams& p, double a_ref, double f_ref,
-                         double rel_tol) {
+inline double cutoff_gap(const DoubleLayerParams& p, double a_ref, double f_ref, double rel_tol) {
   if (!(p.C > 0) || !(p.kappa > 0)) return 0.0;
   auto f = [&](double h) { return force(p, a_ref, a_ref, 2.0 * a_ref + h); };
   return detail::first_gap_below(f, rel_tol * f_ref, 1.0 / p.kappa);
 }
 
-}  // namespace magfilt::forces
+}  // namespace magfilt::laws

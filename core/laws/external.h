@@ -4,7 +4,7 @@
 
 #include <Eigen/Core>
 
-namespace magfilt::forces {
+namespace magfilt::laws {
 
 // gravity + buoyancy (paper eq. 2): F = V (rho_s - rho_l) g = m (1 - rho_l/rho_s) g.
 inline Eigen::Vector3d gravity_buoyancy(double mass, double rho_s, double rho_l,
@@ -24,4 +24,4 @@ inline Eigen::Vector3d magnetic_external(double moment, const Eigen::Vector3d& g
   return moment * grad_b;
 }
 
-}  // namespace magfilt::forces
+}  // namespace magfilt::laws

@@ -6,10 +6,9 @@
 
 #include "core/laws/dipole.h"
 
-namespace magfilt::forces {
+namespace magfilt::laws {
 
-double mutual_moment_bound(const MagnetizationLaw& law, double h0, double mass_max,
-                           double d_min) {
+double mutual_moment_bound(const MagnetizationLaw& law, double h0, double mass_max, double d_min) {
   constexpr double kZeta3 = 1.2020569031595942;  // sum of 1/k^3
   const double c = 4.0 * kZeta3 * mass_max / (4.0 * phys::pi * d_min * d_min * d_min);
   double mb = specific_magnetization(law, h0);
@@ -27,10 +26,9 @@ double mutual_moment_bound(const MagnetizationLaw& law, double h0, double mass_m
 }
 
 MutualResult solve_mutual_moments(std::span<const Eigen::Vector3d> positions,
-                                  std::span<const double> masses,
-                                  const Eigen::Vector3d& h0, const MagnetizationLaw& law,
-                                  const NeighborCsr& pairs, const MutualOptions& opt,
-                                  std::span<Eigen::Vector3d> moments,
+                                  std::span<const double> masses, const Eigen::Vector3d& h0,
+                                  const MagnetizationLaw& law, const NeighborCsr& pairs,
+                                  const MutualOptions& opt, std::span<Eigen::Vector3d> moments,
                                   std::span<Eigen::Vector3d> field_scratch) {
   MutualResult res;
   const std::size_t n = positions.size();
@@ -42,8 +40,8 @@ MutualResult solve_mutual_moments(std::span<const Eigen::Vector3d> positions,
     return res;
   }
   const bool shift_x = !pairs.sx.empty(), shift_y = !pairs.sy.empty();
-  const double rc2 = opt.cutoff > 0 ? opt.cutoff * opt.cutoff
-                                    : std::numeric_limits<double>::infinity();
+  const double rc2 =
+      opt.cutoff > 0 ? opt.cutoff * opt.cutoff : std::numeric_limits<double>::infinity();
 
   // initial guess: the fixed model, every moment along H0 with |m| = rho_s V M(|H0|)
   if (!opt.warm_start) {
@@ -53,7 +51,8 @@ MutualResult solve_mutual_moments(std::span<const Eigen::Vector3d> positions,
   }
 
   for (int it = 1; it <= opt.max_iterations; ++it) {
-    // local fields from the moments of the previous sweep (docs/physics.md §3.5: H0 + sum of dipole fields)
+    // local fields from the moments of the previous sweep (docs/physics.md §3.5: H0 + sum of dipole
+    // fields)
     for (std::size_t i = 0; i < n; ++i) {
       Eigen::Vector3d h = h0;
       for (int k = pairs.offset[i]; k < pairs.offset[i + 1]; ++k) {
@@ -89,4 +88,4 @@ MutualResult solve_mutual_moments(std::span<const Eigen::Vector3d> positions,
   return res;
 }
 
-}  // namespace magfilt::forces
+}  // namespace magfilt::laws

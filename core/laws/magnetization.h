@@ -1,6 +1,6 @@
 // magnetization.h: specific magnetization laws M(H) of superparamagnetic particles and
-// the mutual-dipole moment solver (paper 3.2 "updating the magnetic moments"; docs/physics.md §3.5).
-// units: M specific magnetization [A m^2/kg], H field [A/m], chi_m mass susceptibility
+// the mutual-dipole moment solver (paper 3.2 "updating the magnetic moments"; docs/physics.md
+// §3.5). units: M specific magnetization [A m^2/kg], H field [A/m], chi_m mass susceptibility
 // [m^3/kg] (the initial slope dM/dH at H = 0), M_s saturation [A m^2/kg]; the moment of
 // a particle of mass rho_s V is m = rho_s V M [A m^2] (paper eq. 4, 7; docs/physics.md §2.3).
 #pragma once
@@ -11,7 +11,7 @@
 
 #include <Eigen/Core>
 
-namespace magfilt::forces {
+namespace magfilt::laws {
 
 struct MagnetizationLaw {
   enum class Kind { kLinear, kLangevin, kFroehlichKennelly };
@@ -28,13 +28,17 @@ struct MagnetizationLaw {
 inline double langevin(double x) {
   if (std::fabs(x) < 0.5) {
     // bernoulli coefficients 2^(2n) B_2n/(2n)!, n = 1..11, highest first (horner in x^2)
-    constexpr double c[11] = {
-        310732.0 / 13447856940643125.0, -349222.0 / 1531329465290625.0,
-        87734.0 / 38979295480125.0,     -3617.0 / 162820783125.0,
-        4.0 / 18243225.0,               -1382.0 / 638512875.0,
-        2.0 / 93555.0,                  -1.0 / 4725.0,
-        2.0 / 945.0,                    -1.0 / 45.0,
-        1.0 / 3.0};
+    constexpr double c[11] = {310732.0 / 13447856940643125.0,
+                              -349222.0 / 1531329465290625.0,
+                              87734.0 / 38979295480125.0,
+                              -3617.0 / 162820783125.0,
+                              4.0 / 18243225.0,
+                              -1382.0 / 638512875.0,
+                              2.0 / 93555.0,
+                              -1.0 / 4725.0,
+                              2.0 / 945.0,
+                              -1.0 / 45.0,
+                              1.0 / 3.0};
     const double x2 = x * x;
     double acc = 0.0;
     for (double ck : c) acc = acc * x2 + ck;
@@ -72,8 +76,8 @@ inline double moment_magnitude(const MagnetizationLaw& law, double mass, double 
 // PairList: the entries of particle i are k in [offset[i], offset[i+1]); entry k is the
 // image of particle j[k] at x_j + (sx[k] lx, sy[k] ly, 0). empty sx/sy: no shifts.
 struct NeighborCsr {
-  std::span<const int> offset;   // n + 1
-  std::span<const int> j;        // offset[n]
+  std::span<const int> offset;  // n + 1
+  std::span<const int> j;       // offset[n]
   std::span<const std::int8_t> sx, sy;
   double lx = 0, ly = 0;
 };
@@ -86,8 +90,8 @@ struct MutualOptions {
 };
 
 struct MutualResult {
-  int iterations = 0;     // sweeps done
-  double residual = 0;    // max |dm| / max |m| of the last sweep
+  int iterations = 0;   // sweeps done
+  double residual = 0;  // max |dm| / max |m| of the last sweep
   bool converged = false;
   double max_specific = 0;  // max |m_i| / (rho_s V_i) over the beads [A m^2/kg]
 };
@@ -116,10 +120,9 @@ double mutual_moment_bound(const MagnetizationLaw& law, double h0, double mass_m
 // sweep. no allocation. inconsistent array sizes: nothing is solved, the result is
 // {0 iterations, residual inf, not converged}.
 MutualResult solve_mutual_moments(std::span<const Eigen::Vector3d> positions,
-                                  std::span<const double> masses,
-                                  const Eigen::Vector3d& h0, const MagnetizationLaw& law,
-                                  const NeighborCsr& pairs, const MutualOptions& opt,
-                                  std::span<Eigen::Vector3d> moments,
+                                  std::span<const double> masses, const Eigen::Vector3d& h0,
+                                  const MagnetizationLaw& law, const NeighborCsr& pairs,
+                                  const MutualOptions& opt, std::span<Eigen::Vector3d> moments,
                                   std::span<Eigen::Vector3d> field_scratch);
 
-}  // namespace magfilt::forces
+}  // namespace magfilt::laws

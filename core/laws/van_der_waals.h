@@ -18,7 +18,7 @@
 
 #include "core/laws/bisect.h"
 
-namespace magfilt::forces {
+namespace magfilt::laws {
 
 struct VdwParams {
   double hamaker = 0;  // H_0 [J]
@@ -29,7 +29,8 @@ struct VdwParams {
 inline double force(const VdwParams& p, double ai, double aj, double r) {
   const double s = ai + aj;
   const double gap = r - s;
-  const double h = gap > p.h_min ? gap : p.h_min;  // born minimum (docs/physics.md §3.3); a maxsd, no branch
+  const double h =
+      gap > p.h_min ? gap : p.h_min;  // born minimum (docs/physics.md §3.3); a maxsd, no branch
   const double re = s + h;
   // D1 = (r - s)(r + s) from the gap directly: no cancellation near contact
   const double d1 = h * (re + s);
@@ -74,7 +75,8 @@ inline double energy(const VdwParams& p, double ai, double aj, double r) {
 inline double cutoff_gap(const VdwParams& p, double a_ref, double f_ref, double rel_tol) {
   if (!(p.hamaker > 0)) return 0.0;
   auto f = [&](double h) { return -force(p, a_ref, a_ref, 2.0 * a_ref + h); };
-  return detail::first_gap_below(f, rel_tol * f_ref, p.h_min > 1e-3 * a_ref ? p.h_min : 1e-3 * a_ref);
+  return detail::first_gap_below(f, rel_tol * f_ref,
+                                 p.h_min > 1e-3 * a_ref ? p.h_min : 1e-3 * a_ref);
 }
 
-}  // namespace magfilt::forces
+}  // namespace magfilt::laws

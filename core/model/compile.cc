@@ -6,17 +6,17 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/format.h"
 #include "core/laws/constants.h"
-#include "core/model/explicit_overlap.h"
 #include "core/laws/contact.h"
 #include "core/laws/dipole.h"
-#include "core/format.h"
-#include "core/step/integrate.h"
-#include "core/step/neighbor.h"
+#include "core/model/explicit_overlap.h"
 #include "core/model/placement.h"
 #include "core/model/scene_spec.h"
 #include "core/model/term_registry.h"
 #include "core/model/time_scales.h"
+#include "core/step/integrate.h"
+#include "core/step/neighbor.h"
 
 namespace magfilt {
 
@@ -45,7 +45,8 @@ void compile_particles(const v1::Scene& sc, Model& m) {
                         : p.distribution() == v1::LOG_NORMAL ? SizeLaw::kLogNormal
                                                              : SizeLaw::kMono;
     const double sigma = law == SizeLaw::kNormal ? p.diameter_sigma_m() : p.diameter_sigma_ln();
-    const double dlo = or_default(p.diameter_min_m(), d / 2), dhi = or_default(p.diameter_max_m(), 2 * d);
+    const double dlo = or_default(p.diameter_min_m(), d / 2),
+                 dhi = or_default(p.diameter_max_m(), 2 * d);
     // from a fraction: draw until the solid volume is phi A H (placement.h), any size law
     if (n == 0 && phi > 0 && m.liquid_height0 > 0)
       diam = draw_diameters_to_volume(phi * area * m.liquid_height0, law, d, sigma, dlo, dhi, rng);
@@ -57,7 +58,8 @@ void compile_particles(const v1::Scene& sc, Model& m) {
   for (double di : diam) vol += phys::sphere_volume(di);
   if (m.liquid_height0 == 0) {
     const double phi = p.solids_volume_fraction();
-    if (!(phi > 0)) fail("domain.liquid_height_m", "must be > 0 (or set particles.solids_volume_fraction)");
+    if (!(phi > 0))
+      fail("domain.liquid_height_m", "must be > 0 (or set particles.solids_volume_fraction)");
     m.liquid_height0 = vol / (phi * area);
   }
   m.radius.resize(m.n);
@@ -74,12 +76,13 @@ void compile_particles(const v1::Scene& sc, Model& m) {
     m.mass[i] = m.rho_s * phys::pi * di * di * di / 6;
     m.inv_mass[i] = 1 / m.mass[i];
     m.inv_inertia[i] = 1 / (0.1 * m.mass[i] * di * di);  // sphere (docs/physics.md §4.4)
-    m.drag_coef[i] = 3 * phys::pi * m.eta * di;             // paper eq. 3
+    m.drag_coef[i] = 3 * phys::pi * m.eta * di;          // paper eq. 3
     // a density in range can still underflow the mass (7e-310 kg/m^3 did, found by the
     // fuzzer): 1/m and 1/I must be numbers for the integrator
     if (!(m.mass[i] > 0 && std::isfinite(m.inv_mass[i]) && std::isfinite(m.inv_inertia[i])))
-      fail("particles.density_kg_m3", "gives a particle of mass " + sig(m.mass[i], 3) + " kg at diameter " +
-                                          sig(di, 3) + " m, too small to integrate (got " + sig(m.rho_s, 3) + ")");
+      fail("particles.density_kg_m3",
+           "gives a particle of mass " + sig(m.mass[i], 3) + " kg at diameter " + sig(di, 3) +
+               " m, too small to integrate (got " + sig(m.rho_s, 3) + ")");
     m.d_min = std::min(m.d_min, di);
     m.d_max = std::max(m.d_max, di);
     dsum += di;
@@ -106,7 +109,7 @@ void compile_contact(const v1::Scene& sc, Model& m) {
   const auto& c = sc.contact();
   ContactModel& cm = m.contact;
   cm.restitution = spec::or_default(c, "restitution");
-  cm.damping_beta = forces::damping_beta(cm.restitution);
+  cm.damping_beta = laws::damping_beta(cm.restitution);
   cm.mu_static = c.friction_static();
   cm.mu_dynamic = c.friction_dynamic();
   cm.max_overlap_rel = spec::or_default(c, "max_overlap_rel");
@@ -117,7 +120,8 @@ void compile_contact(const v1::Scene& sc, Model& m) {
   cm.hertz_material = !force_eq;
   if (cm.hertz_material) {
     const double e = c.youngs_modulus_pa(), nu = c.poisson_ratio();
-    // identical materials (docs/physics.md §4.2): E* = E/(2(1 - nu^2)), G* = G/(2(2 - nu)), G = E/(2(1 + nu))
+    // identical materials (docs/physics.md §4.2): E* = E/(2(1 - nu^2)), G* = G/(2(2 - nu)), G =
+    // E/(2(1 + nu))
     cm.e_star = e / (2 * (1 - nu * nu));
     cm.g_star = e / (2 * (1 + nu)) / (2 * (2 - nu));
   } else {
@@ -131,8 +135,9 @@ void compile_contact(const v1::Scene& sc, Model& m) {
 
 void compile_colloidal(const v1::Scene& sc, Model& m) {
   const auto& d = sc.dlvo();
-  m.dl = forces::DoubleLayerParams::make(d.ion_concentration_mol_m3(), int(spec::or_default(d, "valence")),
-                                         d.surface_potential_v(), m.temperature, m.eps_r);
+  m.dl = laws::DoubleLayerParams::make(d.ion_concentration_mol_m3(),
+                                       int(spec::or_default(d, "valence")), d.surface_potential_v(),
+                                       m.temperature, m.eps_r);
   m.on.double_layer = m.dl.C > 0;
   m.vdw.hamaker = d.hamaker_j();
   m.vdw.h_min = spec::or_default(d, "born_min_separation_m");
@@ -146,13 +151,14 @@ void compile_magnetic(const v1::Scene& sc, Model& m) {
   Vec3 dir(g.dir_x(), g.dir_y(), g.dir_z());
   mm.dir = dir.norm() > 0 ? dir.normalized() : Vec3(0, 0, 1);
   mm.grad_b = g.grad_b_t_per_m();
-  mm.law.kind = g.law() == v1::LANGEVIN             ? forces::MagnetizationLaw::Kind::kLangevin
-                : g.law() == v1::FROEHLICH_KENNELLY ? forces::MagnetizationLaw::Kind::kFroehlichKennelly
-                                                    : forces::MagnetizationLaw::Kind::kLinear;
+  mm.law.kind = g.law() == v1::LANGEVIN ? laws::MagnetizationLaw::Kind::kLangevin
+                : g.law() == v1::FROEHLICH_KENNELLY
+                    ? laws::MagnetizationLaw::Kind::kFroehlichKennelly
+                    : laws::MagnetizationLaw::Kind::kLinear;
   mm.law.chi_m = g.mass_susceptibility_m3_per_kg();
   mm.law.m_s = g.saturation_a_m2_per_kg();
   mm.h0 = mm.b / phys::mu_0;
-  mm.specific_m = forces::specific_magnetization(mm.law, mm.h0);
+  mm.specific_m = laws::specific_magnetization(mm.law, mm.h0);
   mm.mutual_tol = spec::or_default(g, "mutual_tolerance");
   mm.mutual_max_iter = int(spec::or_default(g, "mutual_max_iterations"));
   const bool magnetised = mm.b > 0 && mm.specific_m > 0;
@@ -164,12 +170,13 @@ void compile_magnetic(const v1::Scene& sc, Model& m) {
   mm.specific_m_bound = mm.specific_m;
   if (m.on.mutual_dipole) {
     mm.specific_m_bound =
-        forces::mutual_moment_bound(mm.law, mm.h0, m.rho_s * phys::sphere_volume(m.d_max), m.d_min);
+        laws::mutual_moment_bound(mm.law, mm.h0, m.rho_s * phys::sphere_volume(m.d_max), m.d_min);
     if (!std::isfinite(mm.specific_m_bound))
       fail("magnetic.mass_susceptibility_m3_per_kg",
            "with moment_model MUTUAL and the LINEAR law, chi_v zeta(3)/6 (d_max/d_min)^3 must be "
            "below 1 (got " +
-               sig(m.rho_s * mm.law.chi_m * 1.2020569031595942 / 6 * std::pow(m.d_max / m.d_min, 3), 3) +
+               sig(m.rho_s * mm.law.chi_m * 1.2020569031595942 / 6 * std::pow(m.d_max / m.d_min, 3),
+                   3) +
                "): a chain's moments would grow without bound; lower the susceptibility or use a "
                "saturating law (LANGEVIN, FROEHLICH_KENNELLY)");
   }
@@ -216,11 +223,11 @@ Model compile(const v1::Scene& sc) {
   // 1 m of liquid would be 1e8 layers, gigabytes and minutes per analysis
   constexpr double kMaxColumn = 1e6;
   if (m.liquid_height0 > kMaxColumn * m.d_mean)
-    fail("domain.liquid_height_m", "must be at most " + sig(kMaxColumn, 3) + " mean particle diameters (" +
-                                       sig(kMaxColumn * m.d_mean, 3) +
-                                       " m): the analysis resolves half a diameter (got " +
-                                       sig(m.liquid_height0, 3) + " m, " +
-                                       sig(m.liquid_height0 / m.d_mean, 3) + " diameters)");
+    fail("domain.liquid_height_m",
+         "must be at most " + sig(kMaxColumn, 3) + " mean particle diameters (" +
+             sig(kMaxColumn * m.d_mean, 3) + " m): the analysis resolves half a diameter (got " +
+             sig(m.liquid_height0, 3) + " m, " + sig(m.liquid_height0 / m.d_mean, 3) +
+             " diameters)");
   compile_flow(sc, m);
   compile_colloidal(sc, m);
   compile_magnetic(sc, m);
@@ -230,9 +237,10 @@ Model compile(const v1::Scene& sc) {
   if (sc.particles().explicit__size() > 0)
     if (const auto o = worst_explicit_overlap(m, m.contact.max_overlap_rel))
       fail("particles.explicit[" + std::to_string(o->j) + "]",
-           "overlaps particles.explicit[" + std::to_string(o->i) + "] by " + sig(o->overlap_rel, 3) +
-               " of the smaller diameter; at most contact.max_overlap_rel (" + sig(m.contact.max_overlap_rel, 3) +
-               ") is allowed at the start");
+           "overlaps particles.explicit[" + std::to_string(o->i) + "] by " +
+               sig(o->overlap_rel, 3) +
+               " of the smaller diameter; at most contact.max_overlap_rel (" +
+               sig(m.contact.max_overlap_rel, 3) + ") is allowed at the start");
 
   // numerics: integrator, reference force, cut-offs, time step, intervals
   const auto& nu = sc.numerics();
@@ -266,9 +274,10 @@ Model compile(const v1::Scene& sc) {
     m.dt_limited_by = ts.limited_by;
   }
   if (!(m.dt > 0 && std::isfinite(m.dt)))
-    fail("numerics.dt_s", "the time step derived for this scene is " + sig(m.dt, 3) + " s (limited by " +
-                              ts.limited_by + ": " + ts.detail +
-                              "): the scene's numbers are out of proportion; give numerics.dt_s or correct them");
+    fail("numerics.dt_s",
+         "the time step derived for this scene is " + sig(m.dt, 3) + " s (limited by " +
+             ts.limited_by + ": " + ts.detail +
+             "): the scene's numbers are out of proportion; give numerics.dt_s or correct them");
 
   m.end_time = sc.stop().end_time_s();
   m.stop_surface_meets_cake = sc.stop().when_surface_meets_cake();
@@ -279,12 +288,13 @@ Model compile(const v1::Scene& sc) {
   const double steps_max = spec::of(spec::field(*v1::Stop::descriptor(), "max_steps"))->max();
   if (m.max_steps == 0 && m.end_time / m.dt > steps_max)
     fail(nu.dt_s() > 0 ? "numerics.dt_s" : "stop.end_time_s",
-         "gives " + sig(m.end_time / m.dt, 3) + " steps of " + sig(m.dt, 3) + " s to stop.end_time_s (" +
-             sig(m.end_time, 3) + " s); at most " + sig(steps_max, 3) +
-             " (stop.max_steps's maximum): use a larger numerics.dt_s, a shorter stop.end_time_s, or set stop.max_steps");
+         "gives " + sig(m.end_time / m.dt, 3) + " steps of " + sig(m.dt, 3) +
+             " s to stop.end_time_s (" + sig(m.end_time, 3) + " s); at most " + sig(steps_max, 3) +
+             " (stop.max_steps's maximum): use a larger numerics.dt_s, a shorter stop.end_time_s, "
+             "or set stop.max_steps");
   m.sample_interval = or_default(nu.sample_interval_s(), m.end_time / 200);
-  derive_intervals(m, nu.neighbor_check_every(), nu.moment_update_every(),
-                   nu.analysis_every(), nu.flow_update_every());
+  derive_intervals(m, nu.neighbor_check_every(), nu.moment_update_every(), nu.analysis_every(),
+                   nu.flow_update_every());
   derive_far_interval(m, nu.dipole_far_every());
   m.terms = active_terms(m);
   return m;

@@ -6,8 +6,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/model/model.h"
 #include "core/api.h"
+#include "core/model/model.h"
 #include "core/step/state.h"
 #include "magfilt/v1/scene.pb.h"
 
@@ -36,7 +36,8 @@ Checked check_and_compile(const v1::Scene& scene);
 
 // run_scene() on a model compiled earlier from the same scene, as it is (the daemon
 // compiles at submission to check its limits and hands the model to the worker).
-RunOutcome run_compiled(const v1::Scene& scene, const Model& m, RunSink& sink, const RunOptions& opts = {});
+RunOutcome run_compiled(const v1::Scene& scene, const Model& m, RunSink& sink,
+                        const RunOptions& opts = {});
 
 // sizes every array the run needs (a step allocates nothing afterwards), sets the
 // initial positions and velocities, builds the neighbour lists, evaluates F(t=0).

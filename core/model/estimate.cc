@@ -4,15 +4,17 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/laws/constants.h"
 #include "core/api.h"
+#include "core/laws/constants.h"
 
 namespace magfilt {
 
 ModelEstimate estimate_model(const Model& m) {
   ModelEstimate e;
   // list entries per particle at number density n_p within centre distance `reach`
-  auto entries = [](double n_p, double reach) { return n_p * 4.0 / 3.0 * phys::pi * reach * reach * reach; };
+  auto entries = [](double n_p, double reach) {
+    return n_p * 4.0 / 3.0 * phys::pi * reach * reach * reach;
+  };
   const double n_cake = m.d_mean > 0 ? 0.6 / phys::sphere_volume(m.d_mean) : 0;
   const double near_reach = m.d_max + m.near_gap + m.skin, far_reach = m.d_max + m.far_gap + m.skin;
   e.near_entries = std::max(0.0, std::min(entries(n_cake, near_reach), m.n - 1.0));
@@ -41,13 +43,15 @@ double estimate_particle_count(const v1::Scene& sc) {
   const double d = p.diameter_m();
   double d3 = d * d * d;  // E[d^3]
   if (p.distribution() == v1::NORMAL) d3 += 3 * d * p.diameter_sigma_m() * p.diameter_sigma_m();
-  if (p.distribution() == v1::LOG_NORMAL) d3 *= std::exp(4.5 * p.diameter_sigma_ln() * p.diameter_sigma_ln());
+  if (p.distribution() == v1::LOG_NORMAL)
+    d3 *= std::exp(4.5 * p.diameter_sigma_ln() * p.diameter_sigma_ln());
   if (p.distribution() == v1::NORMAL || p.distribution() == v1::LOG_NORMAL) {
     const double lo = p.diameter_min_m() > 0 ? p.diameter_min_m() : d / 2;
     const double hi = p.diameter_max_m() > 0 ? p.diameter_max_m() : 2 * d;
     d3 = std::clamp(d3, lo * lo * lo, hi * hi * hi);
   }
-  const double volume = p.solids_volume_fraction() * dom.lx_m() * dom.ly_m() * dom.liquid_height_m();
+  const double volume =
+      p.solids_volume_fraction() * dom.lx_m() * dom.ly_m() * dom.liquid_height_m();
   const double n = volume / (M_PI / 6 * d3);
   return std::isfinite(n) ? n : INFINITY;
 }

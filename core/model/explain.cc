@@ -6,15 +6,15 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "core/model/compile.h"
-#include "core/laws/constants.h"
-#include "core/model/estimate.h"
-#include "core/step/integrate.h"
 #include "core/api.h"
+#include "core/laws/constants.h"
+#include "core/model/compile.h"
+#include "core/model/estimate.h"
 #include "core/model/scene_spec.h"
 #include "core/model/term_registry.h"
-#include "core/terms/dipole.h"
 #include "core/model/time_scales.h"
+#include "core/step/integrate.h"
+#include "core/terms/dipole.h"
 
 namespace magfilt {
 
@@ -25,7 +25,9 @@ namespace {
 constexpr double kNsBase = 60, kNsNearEntry = 6, kNsFarEntry = 5;
 
 // list entries per particle at number density n_p within centre distance `reach`
-double entries(double n_p, double reach) { return n_p * 4.0 / 3.0 * phys::pi * reach * reach * reach; }
+double entries(double n_p, double reach) {
+  return n_p * 4.0 / 3.0 * phys::pi * reach * reach * reach;
+}
 
 void explain_terms(const Model& m, std::ostream& o) {
   o << "active terms (" << m.terms.size() << "):\n";
@@ -33,22 +35,28 @@ void explain_terms(const Model& m, std::ostream& o) {
     o << "  " << t.name << "  [" << t.source << "]";
     if (t.cutoff > 0)
       o << "\n      cut-off " << t.cutoff << " m centre distance (" << t.cutoff / m.d_mean
-        << " d) for the largest pair; its force there is " << t.cutoff_error << " of the reference force";
+        << " d) for the largest pair; its force there is " << t.cutoff_error
+        << " of the reference force";
     if ((t.name == "magnetic_dipole") && m.dipole_cutoff_capped)
-      o << "\n      CAPPED at " << kDipoleCutoffCapDiameters << " d: the tolerance " << m.force_tolerance
+      o << "\n      CAPPED at " << kDipoleCutoffCapDiameters << " d: the tolerance "
+        << m.force_tolerance
         << " would need a longer list; raise numerics.force_tolerance or accept the error above";
     if (t.every > 1) o << "\n      every " << t.every << " steps";
     if (t.name == std::string(terms::MagneticDipole::kName) && m.dipole_split > 0)
       o << "\n      split in time at " << m.dipole_split << " m (" << m.dipole_split / m.d_mean
-        << " d): closer pairs in the near list every step, farther ones every " << m.dipole_far_every
+        << " d): closer pairs in the near list every step, farther ones every "
+        << m.dipole_far_every
         << " steps, held in between; the change of a held pair force over one interval is <= "
-        << m.dipole_far_error << " of the reference force (head-to-tail, at twice the impact speed)";
+        << m.dipole_far_error
+        << " of the reference force (head-to-tail, at twice the impact speed)";
     o << "\n";
   }
   if (m.on.dipole) {
     const DipoleTruncation tr = dipole_truncation(m);
-    o << "  dipole truncation of the whole neglected sum (1/r^4 pairs sum as 1/r_c), at the suspension's "
-      << tr.number_density << " 1/m^3: <= " << tr.bound_rel << " of the reference force (all parallel, e.g. "
+    o << "  dipole truncation of the whole neglected sum (1/r^4 pairs sum as 1/r_c), at the "
+         "suspension's "
+      << tr.number_density << " 1/m^3: <= " << tr.bound_rel
+      << " of the reference force (all parallel, e.g. "
       << "chains), ~" << tr.rms_rel << " rms (uncorrelated neighbours)\n";
   }
 }
@@ -57,18 +65,23 @@ void explain_time(const Model& m, const TimeScales& ts, std::ostream& o) {
   o << "integrator: " << integrator_name(m.integrator) << "\n";
   o << "time step: " << m.dt << " s (" << m.dt_limited_by << ")";
   if (m.dt_limited_by.rfind("user", 0) != 0) o << " = dt_safety x stable limit";
-  o << "; stable limit " << m.dt_stable << " s, limited by " << ts.limited_by << ": " << ts.detail << "\n";
-  if (m.dt > m.dt_stable) o << "  WARNING: dt is above the stable limit (numerics.allow_unstable)\n";
+  o << "; stable limit " << m.dt_stable << " s, limited by " << ts.limited_by << ": " << ts.detail
+    << "\n";
+  if (m.dt > m.dt_stable)
+    o << "  WARNING: dt is above the stable limit (numerics.allow_unstable)\n";
   o << "time scales:\n";
   o << "  contact: omega_0 " << ts.contact_omega << " 1/s at expected overlap " << ts.lambda_max
-    << " m (impact speed " << impact_speed(m) << " m/s, load " << estimate_max_contact_force(m) << " N)\n";
+    << " m (impact speed " << impact_speed(m) << " m/s, load " << estimate_max_contact_force(m)
+    << " N)\n";
   if (ts.tau_p > 0) o << "  drag: tau_p " << ts.tau_p << " s\n";
   if (m.on.double_layer || m.on.van_der_waals)
     o << "  colloidal: restoring DLVO stiffness omega " << ts.colloid_omega << " 1/s\n";
   if (ts.vdw_omega > 0)
-    o << "  van der Waals at h_min: omega " << ts.vdw_omega << " 1/s (anti-restoring, force capped at the Born "
+    o << "  van der Waals at h_min: omega " << ts.vdw_omega
+      << " 1/s (anti-restoring, force capped at the Born "
       << "minimum: not a stability limit; dt x omega = " << m.dt * ts.vdw_omega << ")\n";
-  if (ts.dipole_omega > 0) o << "  magnetic dipoles: omega " << ts.dipole_omega << " 1/s at contact\n";
+  if (ts.dipole_omega > 0)
+    o << "  magnetic dipoles: omega " << ts.dipole_omega << " 1/s at contact\n";
   if (ts.dt_rayleigh > 0) o << "  Rayleigh time step " << ts.dt_rayleigh << " s\n";
 }
 
@@ -82,20 +95,28 @@ std::string explain_scene(const v1::Scene& scene, const RunOptions& opts) {
   std::ostringstream o;
   o.precision(4);
   o << "scene: " << (scene.name().empty() ? "(unnamed)" : scene.name()) << "\n";
-  o << "particles: " << m.n << ", d mean " << m.d_mean << " m (min " << m.d_min << ", max " << m.d_max
-    << "), rho_s " << m.rho_s << " kg/m^3\n";
+  o << "particles: " << m.n << ", d mean " << m.d_mean << " m (min " << m.d_min << ", max "
+    << m.d_max << "), rho_s " << m.rho_s << " kg/m^3\n";
   o << "box: " << m.lx << " x " << m.ly << " m, liquid height " << m.liquid_height0 << " m\n";
   o << "reference force: " << m.f_ref << " N (larger of the drag at the first filtrate velocity "
-    << initial_filtrate_velocity(m) << " m/s and the buoyant weight; the dipole contact force when both are 0)"
+    << initial_filtrate_velocity(m)
+    << " m/s and the buoyant weight; the dipole contact force when both are 0)"
     << "; force tolerance " << m.force_tolerance << "\n";
-  o << "contact: " << (m.contact.hertz_material ? "Hertz from E, nu (E* = " : "force equilibrium, paper eq. 10 (F_max = ");
-  if (m.contact.hertz_material) o << m.contact.e_star << " Pa)";
-  else o << m.contact.f_max << " N, lambda_0 = " << m.contact.lambda0 << " m, k_n = " << m.contact.kn_const << " N/m^1.5)";
-  o << ", e = " << m.contact.restitution << ", mu_s = " << m.contact.mu_static << ", mu_d = " << m.contact.mu_dynamic << "\n";
+  o << "contact: "
+    << (m.contact.hertz_material ? "Hertz from E, nu (E* = "
+                                 : "force equilibrium, paper eq. 10 (F_max = ");
+  if (m.contact.hertz_material)
+    o << m.contact.e_star << " Pa)";
+  else
+    o << m.contact.f_max << " N, lambda_0 = " << m.contact.lambda0
+      << " m, k_n = " << m.contact.kn_const << " N/m^1.5)";
+  o << ", e = " << m.contact.restitution << ", mu_s = " << m.contact.mu_static
+    << ", mu_d = " << m.contact.mu_dynamic << "\n";
   if (m.on.dipole || m.on.magnetic_external)
     o << "field: B = " << m.mag.b << " T, H = " << m.mag.h0 << " A/m, M(H) = " << m.mag.specific_m
-      << " A m^2/kg, moment of a mean bead " << m.rho_s * phys::sphere_volume(m.d_mean) * m.mag.specific_m
-      << " A m^2, grad|B| " << m.mag.grad_b << " T/m\n";
+      << " A m^2/kg, moment of a mean bead "
+      << m.rho_s * phys::sphere_volume(m.d_mean) * m.mag.specific_m << " A m^2, grad|B| "
+      << m.mag.grad_b << " T/m\n";
   if (m.on.mutual_dipole)
     o << "mutual moments: bounded a priori by M = " << m.mag.specific_m_bound << " A m^2/kg ("
       << m.mag.specific_m_bound / m.mag.specific_m
@@ -104,11 +125,13 @@ std::string explain_scene(const v1::Scene& scene, const RunOptions& opts) {
   explain_terms(m, o);
   explain_time(m, ts, o);
   o << "intervals [steps]: neighbour check " << m.every_neighbor << ", moments " << m.every_moment
-    << (m.on.mutual_dipole ? "" : " (unused: no mutual dipoles)") << ", analysis " << m.every_analysis << ", flow "
-    << m.every_flow << (m.on.flow ? "" : " (unused: no flow)") << "; sample every " << m.sample_interval << " s\n";
+    << (m.on.mutual_dipole ? "" : " (unused: no mutual dipoles)") << ", analysis "
+    << m.every_analysis << ", flow " << m.every_flow << (m.on.flow ? "" : " (unused: no flow)")
+    << "; sample every " << m.sample_interval << " s\n";
   const int threads = job_threads(m.threads, opts);
-  o << "threads: " << threads << " (numerics.threads " << m.threads << ", at most cores / jobs running at once = "
-    << job_threads(1 << 20, opts) << " here" << (threads < m.threads ? ": capped, no oversubscription" : "")
+  o << "threads: " << threads << " (numerics.threads " << m.threads
+    << ", at most cores / jobs running at once = " << job_threads(1 << 20, opts) << " here"
+    << (threads < m.threads ? ": capped, no oversubscription" : "")
     << "); results are bit-identical for any count\n";
   o << "lists: skin " << m.skin << " m; near reach a_i + a_j + " << m.near_gap << " m";
   if (m.on.dipole) o << "; dipole reach a_i + a_j + " << m.far_gap << " m";
@@ -122,27 +145,32 @@ std::string explain_scene(const v1::Scene& scene, const RunOptions& opts) {
   const double far_e = m.on.dipole ? std::min(entries(n_cake, far_reach), 9.0 * m.n) : 0;
   const double far_e0 = m.on.dipole ? std::min(entries(n_susp, far_reach), 9.0 * m.n) : 0;
   if (m.on.dipole)
-    o << "dipole list entries per particle: ~" << far_e0 << " in the suspension, up to ~" << far_e << " in a packed cake\n";
+    o << "dipole list entries per particle: ~" << far_e0 << " in the suspension, up to ~" << far_e
+      << " in a packed cake\n";
 
   const double steps = std::ceil(m.end_time / m.dt - 1e-3);
   const double run_steps = m.max_steps > 0 ? std::min<double>(steps, m.max_steps) : steps;
   o << "run: end time " << m.end_time << " s = " << steps << " steps";
   if (m.max_steps > 0) o << " (max_steps " << m.max_steps << ")";
   // half near list (each pair once); the far part every dipole_far_every steps
-  const double ns = kNsBase + kNsNearEntry * near_e / 2 + kNsFarEntry * far_e / std::max(1, m.dipole_far_every);
-  o << "; rough wall time " << run_steps * m.n * ns * 1e-9 / threads << " s on "
-    << threads << " thread(s) (at packed-cake list sizes, " << ns << " ns per particle-step)\n";
+  const double ns =
+      kNsBase + kNsNearEntry * near_e / 2 + kNsFarEntry * far_e / std::max(1, m.dipole_far_every);
+  o << "; rough wall time " << run_steps * m.n * ns * 1e-9 / threads << " s on " << threads
+    << " thread(s) (at packed-cake list sizes, " << ns << " ns per particle-step)\n";
 
   // memory: per-particle arrays plus list entries (packed-cake sizes)
-  const double per_particle = sizeof(Vec3) * 12.0 + sizeof(double) * 7.0 + (m.on.rotation ? 5 * sizeof(Vec3) : 0);
+  const double per_particle =
+      sizeof(Vec3) * 12.0 + sizeof(double) * 7.0 + (m.on.rotation ? 5 * sizeof(Vec3) : 0);
   const double per_entry = sizeof(int) + 2;
-  const double bytes = per_particle * m.n + m.n * near_e * (per_entry + (m.on.tangential ? sizeof(Vec3) : 0)) +
+  const double bytes = per_particle * m.n +
+                       m.n * near_e * (per_entry + (m.on.tangential ? sizeof(Vec3) : 0)) +
                        m.n * far_e * per_entry;
   o << "estimated memory: " << bytes / 1048576.0 << " MiB\n";
   // what magfiltd checks against its per-job limits (--max-job-memory-mib, --max-particle-steps)
   const ModelEstimate est = estimate_model(m);
   o << "admission estimates: " << est.memory_bytes / 1048576.0 << " MiB with the final particles, "
-    << est.particle_steps << " particle-steps (" << m.n << " particles x " << est.steps << " steps)\n";
+    << est.particle_steps << " particle-steps (" << m.n << " particles x " << est.steps
+    << " steps)\n";
   // what the fields left at 0 stood for (their (spec) defaults)
   const std::string defaults = spec::defaults_used(scene);
   if (!defaults.empty()) o << "defaults (fields left at 0):\n" << defaults;

@@ -10,7 +10,8 @@ namespace magfilt {
 std::optional<ExplicitOverlap> worst_explicit_overlap(const Model& m, double max_overlap_rel) {
   if (m.n < 2) return std::nullopt;
   const double h = m.d_max;  // any two touching spheres lie in the same or adjacent cells
-  const int nx = std::max(1, static_cast<int>(m.lx / h)), ny = std::max(1, static_cast<int>(m.ly / h));
+  const int nx = std::max(1, static_cast<int>(m.lx / h)),
+            ny = std::max(1, static_cast<int>(m.ly / h));
   const double hx = m.lx / nx, hy = m.ly / ny;
   auto cell_z = [&](double z) { return static_cast<int64_t>(std::floor(z / h)); };
   // unsigned: a 20 nm sphere in a 0.1 m box gives 1e21 cells, past int64. Two cells whose
@@ -48,7 +49,8 @@ std::optional<ExplicitOverlap> worst_explicit_overlap(const Model& m, double max
             d.y() -= m.ly * std::round(d.y() / m.ly);
             const double overlap = m.radius[i] + m.radius[j] - d.norm();
             const double rel = overlap / (2 * std::min(m.radius[i], m.radius[j]));
-            if (rel > max_overlap_rel && (!worst || rel > worst->overlap_rel)) worst = ExplicitOverlap{i, j, rel};
+            if (rel > max_overlap_rel && (!worst || rel > worst->overlap_rel))
+              worst = ExplicitOverlap{i, j, rel};
           }
         }
   }

@@ -11,8 +11,8 @@
 namespace magfilt {
 
 struct ExplicitOverlap {
-  int i = 0, j = 0;          // indices into particles.explicit, i < j
-  double overlap_rel = 0;    // overlap / smaller diameter
+  int i = 0, j = 0;        // indices into particles.explicit, i < j
+  double overlap_rel = 0;  // overlap / smaller diameter
 };
 
 // the most overlapping pair beyond max_overlap_rel, if any (m.x0, m.radius, m.lx, m.ly).

@@ -25,12 +25,13 @@ struct Flags {
   bool drag = false;               // paper eq. 3
   bool magnetic_external = false;  // paper eq. 4 (field gradient)
   bool double_layer = false;       // paper eq. 5 (docs/physics.md §3.1: sign corrected)
-  bool van_der_waals = false;      // paper eq. 6 (docs/physics.md §3.2-3.3: exact Hamaker + Born minimum)
-  bool dipole = false;             // paper eq. 7
-  bool mutual_dipole = false;      // moments include neighbour fields (docs/physics.md §3.5)
-  bool tangential = false;         // paper eq. 12-16
-  bool rotation = false;           // paper outlook; I = 0.1 m d^2
-  bool flow = false;               // 1-D liquid flow (paper 2.1, docs/physics.md §6.1)
+  bool van_der_waals =
+      false;            // paper eq. 6 (docs/physics.md §3.2-3.3: exact Hamaker + Born minimum)
+  bool dipole = false;  // paper eq. 7
+  bool mutual_dipole = false;  // moments include neighbour fields (docs/physics.md §3.5)
+  bool tangential = false;     // paper eq. 12-16
+  bool rotation = false;       // paper outlook; I = 0.1 m d^2
+  bool flow = false;           // 1-D liquid flow (paper 2.1, docs/physics.md §6.1)
 };
 
 // soft-sphere contact (paper eq. 9-16, docs/physics.md §4).
@@ -43,20 +44,19 @@ struct ContactModel {
   double f_max = 0;             // [N]
   double lambda0 = 0;           // [m]
   double restitution = 1;
-  double damping_beta = 0;      // ln(e)/sqrt(ln(e)^2 + pi^2) (docs/physics.md §4.3, Tsuji model)
+  double damping_beta = 0;  // ln(e)/sqrt(ln(e)^2 + pi^2) (docs/physics.md §4.3, Tsuji model)
   double mu_static = 0;
   double mu_dynamic = 0;
   double max_overlap_rel = 0.05;
 };
 
-
 struct MagneticModel {
-  double b = 0;                 // applied |B| [T]
-  Vec3 dir = Vec3(0, 0, 1);     // field direction
-  double grad_b = 0;            // d|B|/dz [T/m]
-  forces::MagnetizationLaw law;  // M(H) (docs/physics.md §3.5)
-  double h0 = 0;                // applied field strength H = B/mu_0 [A/m]
-  double specific_m = 0;        // M(H_0) [A m^2/kg]
+  double b = 0;                // applied |B| [T]
+  Vec3 dir = Vec3(0, 0, 1);    // field direction
+  double grad_b = 0;           // d|B|/dz [T/m]
+  laws::MagnetizationLaw law;  // M(H) (docs/physics.md §3.5)
+  double h0 = 0;               // applied field strength H = B/mu_0 [A/m]
+  double specific_m = 0;       // M(H_0) [A m^2/kg]
   // the largest M any bead can carry [A m^2/kg]: M(H_0) with fixed moments; with mutual
   // moments the a-priori chain bound (laws/magnetization.h mutual_moment_bound). the
   // dipole cut-off, its error and the dipole time scales use it.
@@ -67,9 +67,9 @@ struct MagneticModel {
 
 struct FlowModel {
   FlowKind kind = FlowKind::kNone;
-  double dp = 0;         // [Pa]
-  double r_m = 0;        // filter medium resistance [1/m]
-  double u_const = 0;    // constant-rate superficial velocity [m/s]
+  double dp = 0;       // [Pa]
+  double r_m = 0;      // filter medium resistance [1/m]
+  double u_const = 0;  // constant-rate superficial velocity [m/s]
   double k0 = 2.5;
   double tortuosity = 1.4142135623730951;
   bool measured_tortuosity = false;
@@ -106,19 +106,19 @@ struct Model {
 
   Flags on;
   ContactModel contact;
-  forces::DoubleLayerParams dl;
-  forces::VdwParams vdw;
+  laws::DoubleLayerParams dl;
+  laws::VdwParams vdw;
   MagneticModel mag;
   FlowModel flow;
 
   // neighbour lists: near (contact + DLVO) and far (dipole), both with the same skin.
   double skin = 0;
   // list reach of a pair = a_i + a_j + gap + skin
-  double near_gap = 0;  // surface gap the near list covers [m]: the largest of the near
-                        // terms' cutoff_gap() (terms/lists.h); 0 = contact only
-  double colloid_gap = 0;  // surface gap of the DLVO cut-off [m] (the DLVO terms act within it)
-  double far_gap = 0;   // surface gap of the dipole cut-off [m]
-  double dipole_cutoff = 0;           // centre distance of the dipole cut-off [m]
+  double near_gap = 0;       // surface gap the near list covers [m]: the largest of the near
+                             // terms' cutoff_gap() (terms/lists.h); 0 = contact only
+  double colloid_gap = 0;    // surface gap of the DLVO cut-off [m] (the DLVO terms act within it)
+  double far_gap = 0;        // surface gap of the dipole cut-off [m]
+  double dipole_cutoff = 0;  // centre distance of the dipole cut-off [m]
   bool dipole_cutoff_capped = false;  // capped below the tolerance's distance (time_scales.h)
   // multiple time stepping of the dipole (paper 3.2: separate update intervals): pairs
   // closer than dipole_split ride in the near list every step; the far part, dipole_split
@@ -136,9 +136,9 @@ struct Model {
   IntegratorKind integrator = IntegratorKind::kVelocityVerlet;
   double dt = 0;
   std::string dt_limited_by;
-  double dt_stable = 0;        // predicted stability limit of the chosen integrator [s]
-  double contact_omega = 0;    // omega_0 of the stiffest expected contact [1/s]
-  double tau_p = 0;            // particle response time rho_s d^2/(18 eta) [s]
+  double dt_stable = 0;      // predicted stability limit of the chosen integrator [s]
+  double contact_omega = 0;  // omega_0 of the stiffest expected contact [1/s]
+  double tau_p = 0;          // particle response time rho_s d^2/(18 eta) [s]
   bool allow_unstable = false;
   int threads = 1;
 

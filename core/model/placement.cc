@@ -78,8 +78,8 @@ std::vector<double> draw_diameters_to_volume(double volume, SizeLaw law, double 
   return out;
 }
 
-bool place_random(const std::vector<double>& radius, double lx, double ly, double height,
-                  Rng& rng, std::vector<Vec3>& x, std::string& why) {
+bool place_random(const std::vector<double>& radius, double lx, double ly, double height, Rng& rng,
+                  std::vector<Vec3>& x, std::string& why) {
   const int n = static_cast<int>(radius.size());
   x.assign(n, Vec3::Zero());
   if (n == 0) return true;
@@ -107,9 +107,14 @@ bool place_random(const std::vector<double>& radius, double lx, double ly, doubl
   const int max_tries = 20000;
   for (int i : order) {
     const double a = radius[i];
-    if (height < 2 * a) { why = "the liquid height is below one particle diameter"; return false; }
+    if (height < 2 * a) {
+      why = "the liquid height is below one particle diameter";
+      return false;
+    }
     if (lx < 2 * a || ly < 2 * a) {
-      why = "the periodic box is narrower than one particle diameter (a sphere would overlap its own image)";
+      why =
+          "the periodic box is narrower than one particle diameter (a sphere would overlap its own "
+          "image)";
       return false;
     }
     bool placed = false;
@@ -130,7 +135,10 @@ bool place_random(const std::vector<double>& radius, double lx, double ly, doubl
               d.x() -= lx * std::round(d.x() / lx);
               d.y() -= ly * std::round(d.y() / ly);
               const double rr = a + radius[j];
-              if (d.squaredNorm() < rr * rr) { ok = false; break; }
+              if (d.squaredNorm() < rr * rr) {
+                ok = false;
+                break;
+              }
             }
           }
       }

@@ -40,7 +40,7 @@ std::vector<double> draw_diameters_to_volume(double volume, SizeLaw law, double 
 // [a, height - a] (periodic in x, y): centres uniform over the suspension, no overlap
 // with any periodic image (also in boxes narrower than a few diameters). returns false
 // with a reason when the volume is too full for random sequential placement.
-bool place_random(const std::vector<double>& radius, double lx, double ly, double height,
-                  Rng& rng, std::vector<Vec3>& x, std::string& why);
+bool place_random(const std::vector<double>& radius, double lx, double ly, double height, Rng& rng,
+                  std::vector<Vec3>& x, std::string& why);
 
 }  // namespace magfilt

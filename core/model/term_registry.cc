@@ -28,18 +28,19 @@ std::vector<TermInfo> make_registry() {
   terms::for_each_term<terms::BodyTerms>([&]<class T>() { t.push_back(body_info<T>()); });
   terms::for_each_term<terms::PairTerms>([&]<class T>() { t.push_back(pair_info<T>()); });
   // what is not a force term: rotation, the walls, the moment updates, the flow
-  t.push_back({"rotation", "paper eq. 18, I = 0.1 m d^2", [](const Model& m) { return m.on.rotation; },
-               no_cutoff, every_step, no_error});
-  t.push_back({"filter_medium_wall", "paper 3.2: same soft-sphere law at z = 0", [](const Model&) { return true; },
-               no_cutoff, every_step, no_error});
+  t.push_back({"rotation", "paper eq. 18, I = 0.1 m d^2",
+               [](const Model& m) { return m.on.rotation; }, no_cutoff, every_step, no_error});
+  t.push_back({"filter_medium_wall", "paper 3.2: same soft-sphere law at z = 0",
+               [](const Model&) { return true; }, no_cutoff, every_step, no_error});
   t.push_back({"liquid_surface_wall", "paper 3.2: upper boundary, falls with the filtrate",
                [](const Model&) { return true; }, no_cutoff, every_step, no_error});
-  t.push_back({"mutual_dipole_moments", "m_i = V chi (H_0 + sum of neighbour dipole fields), iterated",
-               [](const Model& m) { return m.on.mutual_dipole; }, &terms::MagneticDipole::cutoff,
-               [](const Model& m) { return m.every_moment; }, &terms::MagneticDipole::cutoff_error});
+  t.push_back(
+      {"mutual_dipole_moments", "m_i = V chi (H_0 + sum of neighbour dipole fields), iterated",
+       [](const Model& m) { return m.on.mutual_dipole; }, &terms::MagneticDipole::cutoff,
+       [](const Model& m) { return m.every_moment; }, &terms::MagneticDipole::cutoff_error});
   t.push_back({"liquid_flow", "paper 2.1; Ruth/Darcy with Kozeny-Carman layers",
-               [](const Model& m) { return m.on.flow; }, no_cutoff, [](const Model& m) { return m.every_flow; },
-               no_error});
+               [](const Model& m) { return m.on.flow; }, no_cutoff,
+               [](const Model& m) { return m.every_flow; }, no_error});
   return t;
 }
 }  // namespace
@@ -64,8 +65,8 @@ DipoleTruncation dipole_truncation(const Model& m) {
   if (!m.on.dipole || !(m.dipole_cutoff > 0)) return t;
   t.number_density = m.n / (m.lx * m.ly * m.liquid_height0);
   const double mom = terms::MagneticDipole::max_moment(m);
-  t.bound_rel = forces::dipole_truncation_bound(mom, t.number_density, m.dipole_cutoff) / m.f_ref;
-  t.rms_rel = forces::dipole_truncation_rms(mom, t.number_density, m.dipole_cutoff) / m.f_ref;
+  t.bound_rel = laws::dipole_truncation_bound(mom, t.number_density, m.dipole_cutoff) / m.f_ref;
+  t.rms_rel = laws::dipole_truncation_rms(mom, t.number_density, m.dipole_cutoff) / m.f_ref;
   return t;
 }
 std::vector<std::pair<std::string, double>> term_metrics(const Model& m, const State& s) {

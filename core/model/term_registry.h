@@ -17,8 +17,8 @@ struct TermInfo {
   const char* name;
   const char* source;
   bool (*active)(const Model&);
-  double (*cutoff)(const Model&);  // centre distance [m], 0 = none
-  int (*every)(const Model&);      // update interval [steps]
+  double (*cutoff)(const Model&);        // centre distance [m], 0 = none
+  int (*every)(const Model&);            // update interval [steps]
   double (*cutoff_error)(const Model&);  // the largest pair's force at the cut-off / f_ref
 };
 

@@ -13,9 +13,12 @@ namespace magfilt {
 
 double initial_filtrate_velocity(const Model& m) {
   switch (m.flow.kind) {
-    case FlowKind::kConstantPressure: return m.flow.r_m > 0 ? m.flow.dp / (m.eta * m.flow.r_m) : 0;
-    case FlowKind::kConstantRate: return m.flow.u_const;
-    case FlowKind::kNone: return 0;
+    case FlowKind::kConstantPressure:
+      return m.flow.r_m > 0 ? m.flow.dp / (m.eta * m.flow.r_m) : 0;
+    case FlowKind::kConstantRate:
+      return m.flow.u_const;
+    case FlowKind::kNone:
+      return 0;
   }
   return 0;
 }
@@ -28,24 +31,26 @@ double buoyant_weight(const Model& m) {
 double max_mass(const Model& m) { return m.rho_s * phys::sphere_volume(m.d_max); }
 
 // the largest pair (d_max) in contact: attractive force and energy of the dipoles
-// (head-to-tail, docs/physics.md §3.4: 6 mu_0 m^2/(4 pi d^4), U = -2 mu_0 m^2/(4 pi d^3)) and of van der
-// waals at the born minimum; the double layer's energy there (repulsive). [N], [J]
-struct ContactPair { double f_attr = 0, u_attr = 0, f_rep = 0, u_rep = 0; };
+// (head-to-tail, docs/physics.md §3.4: 6 mu_0 m^2/(4 pi d^4), U = -2 mu_0 m^2/(4 pi d^3)) and of
+// van der waals at the born minimum; the double layer's energy there (repulsive). [N], [J]
+struct ContactPair {
+  double f_attr = 0, u_attr = 0, f_rep = 0, u_rep = 0;
+};
 ContactPair contact_pair(const Model& m) {
   ContactPair c;
   const double a = m.d_max / 2, d = m.d_max;
   if (m.on.dipole) {
     const double mom = max_mass(m) * m.mag.specific_m_bound;
-    c.f_attr += forces::head_to_tail_force(mom, mom, d);
-    c.u_attr += forces::head_to_tail_energy(mom, mom, d);
+    c.f_attr += laws::head_to_tail_force(mom, mom, d);
+    c.u_attr += laws::head_to_tail_energy(mom, mom, d);
   }
   if (m.on.van_der_waals) {
-    c.f_attr += std::abs(forces::force(m.vdw, a, a, d + m.vdw.h_min));
-    c.u_attr += std::abs(forces::energy(m.vdw, a, a, d + m.vdw.h_min));
+    c.f_attr += std::abs(laws::force(m.vdw, a, a, d + m.vdw.h_min));
+    c.u_attr += std::abs(laws::energy(m.vdw, a, a, d + m.vdw.h_min));
   }
   if (m.on.double_layer) {
-    c.f_rep += forces::force(m.dl, a, a, d + m.vdw.h_min);
-    c.u_rep += forces::energy(m.dl, a, a, d + m.vdw.h_min);
+    c.f_rep += laws::force(m.dl, a, a, d + m.vdw.h_min);
+    c.u_rep += laws::energy(m.dl, a, a, d + m.vdw.h_min);
   }
   return c;
 }
@@ -66,17 +71,18 @@ double pair_driven_speed(const Model& m) {
 }  // namespace
 
 double reference_force(const Model& m) {
-  const double drag = m.on.drag ? 3 * phys::pi * m.eta * m.d_mean * initial_filtrate_velocity(m) : 0;
+  const double drag =
+      m.on.drag ? 3 * phys::pi * m.eta * m.d_mean * initial_filtrate_velocity(m) : 0;
   double f = std::max(drag, buoyant_weight(m));
   // neither drag nor gravity: the strongest pair force at contact sets the scale
   if (f == 0 && m.mag.specific_m > 0 && m.mag.b > 0) {
     const double mom = mean_mass(m) * m.mag.specific_m;
-    f = forces::head_to_tail_force(mom, mom, m.d_mean);
+    f = laws::head_to_tail_force(mom, mom, m.d_mean);
   }
   // ... or the colloidal forces of a mean pair at the born minimum
   const double a = m.d_mean / 2, r_born = m.d_mean + m.vdw.h_min;
-  if (f == 0 && m.on.van_der_waals) f = std::abs(forces::force(m.vdw, a, a, r_born));
-  if (f == 0 && m.on.double_layer) f = forces::force(m.dl, a, a, r_born);
+  if (f == 0 && m.on.van_der_waals) f = std::abs(laws::force(m.vdw, a, a, r_born));
+  if (f == 0 && m.on.double_layer) f = laws::force(m.dl, a, a, r_born);
   return f > 0 ? f : 1e-12;
 }
 
@@ -98,7 +104,7 @@ double estimate_max_contact_force(const Model& m) {
   // each bond with zeta(3) = 1.202 times the pair force (sum of n/n^4), vdw at h_min
   const ContactPair c = contact_pair(m);
   const double mom = max_mass(m) * m.mag.specific_m_bound;
-  const double f_dip = m.on.dipole ? forces::head_to_tail_force(mom, mom, m.d_max) : 0;
+  const double f_dip = m.on.dipole ? laws::head_to_tail_force(mom, mom, m.d_max) : 0;
   return reference_force(m) * column + c.f_attr + 0.202 * f_dip;
 }
 
@@ -119,9 +125,13 @@ void derive_cutoffs(Model& m) {
   if (m.on.dipole) {
     // paper eq. 7 is 1/r^4: the centre distance where the head-to-tail force of the
     // largest moments equals tol * f_ref, at least contact of the largest pair
-    double rc = std::max(forces::dipole_cutoff(max_mass(m) * m.mag.specific_m_bound, m.f_ref, tol), m.d_max);
+    double rc =
+        std::max(laws::dipole_cutoff(max_mass(m) * m.mag.specific_m_bound, m.f_ref, tol), m.d_max);
     const double cap = kDipoleCutoffCapDiameters * m.d_mean;
-    if (rc > cap) { rc = cap; m.dipole_cutoff_capped = true; }
+    if (rc > cap) {
+      rc = cap;
+      m.dipole_cutoff_capped = true;
+    }
     m.dipole_cutoff = rc;
     // the far list reaches a_i + a_j + far_gap + skin: cover rc for the smallest pair too
     m.far_gap = std::max(0.0, rc - m.d_min);
@@ -164,13 +174,18 @@ void derive_far_interval(Model& m, int every) {
     const double rs = m.d_max + (rc - m.d_max) * q / 40.0;
     const int k = every > 0 ? every : k_at(rs);
     const double cost = 0.5 * std::pow(rs + skin, 3) + (q < 40 ? far_entries / k : 0.0);
-    if (cost < best) { best = cost; best_rs = rs; best_k = k; }
+    if (cost < best) {
+      best = cost;
+      best_rs = rs;
+      best_k = k;
+    }
   }
   if (best_k <= 1 && every <= 0) return;  // no gain: one far part every step
   m.dipole_split = best_rs;
   m.dipole_far_every = best_rs >= rc ? 1 : best_k;
   if (m.dipole_far_every > 1) {
-    m.dipole_far_error = terms::MagneticDipole::dfdr(m, mass, best_rs) * v_rel * m.dipole_far_every * m.dt / m.f_ref;
+    m.dipole_far_error =
+        terms::MagneticDipole::dfdr(m, mass, best_rs) * v_rel * m.dipole_far_every * m.dt / m.f_ref;
     // the far list, used every k steps only, takes a wider skin and is rebuilt seldom
     m.far_skin_extra = 0.4 * m.d_mean;
   }
@@ -191,7 +206,8 @@ TimeScales time_scales(const Model& m) {
   const double f_load = c.hertz_material ? estimate_max_contact_force(m) : c.f_max;
   const double lam_load = std::pow(f_load / kn, 2.0 / 3.0);
   ts.lambda_max = std::max(lam_imp, lam_load);
-  ts.contact_omega = std::sqrt(1.5 * kn * std::sqrt(ts.lambda_max) / m_eff);  // docs/physics.md §5.2
+  ts.contact_omega =
+      std::sqrt(1.5 * kn * std::sqrt(ts.lambda_max) / m_eff);  // docs/physics.md §5.2
   // the damping ratio of the tsuji damping against the local stiffness S_n = 1.5 k_n
   // sqrt(lambda): eta_n/(2 sqrt(m* S_n)) = sqrt(5/6) |beta| (contact.h), at every overlap
   const double zeta = std::sqrt(5.0 / 6.0) * std::abs(c.damping_beta);
@@ -200,10 +216,15 @@ TimeScales time_scales(const Model& m) {
   ts.limited_by = "contact";
   std::ostringstream d;
   d.precision(3);
-  d << "omega_0 = " << ts.contact_omega << " 1/s at overlap " << ts.lambda_max << " m, omega_0 dt <= " << odt << " at damping ratio " << zeta;
+  d << "omega_0 = " << ts.contact_omega << " 1/s at overlap " << ts.lambda_max
+    << " m, omega_0 dt <= " << odt << " at damping ratio " << zeta;
   ts.detail = d.str();
   auto consider = [&](double cand, const char* name, const std::string& why) {
-    if (cand > 0 && cand < dt) { dt = cand; ts.limited_by = name; ts.detail = why; }
+    if (cand > 0 && cand < dt) {
+      dt = cand;
+      ts.limited_by = name;
+      ts.detail = why;
+    }
   };
   // drag relaxation v' = -v/tau_p: explicit updates need dt below ~tau_p (docs/physics.md §5.3)
   if (m.on.drag) {
@@ -222,7 +243,8 @@ TimeScales time_scales(const Model& m) {
   // h < h_min, so a coarse step only misplaces the bounded work F(h_min) v dt of the last
   // nanometres; its stiffness is reported (vdw_omega), and its load and the approach
   // speed it drives enter the contact scale above (estimate_max_contact_force,
-  // impact_speed). both terms are evaluated at max(h, h_min) (terms/double_layer.h, terms/van_der_waals.h).
+  // impact_speed). both terms are evaluated at max(h, h_min) (terms/double_layer.h,
+  // terms/van_der_waals.h).
   if (m.on.van_der_waals || m.on.double_layer) {
     const double a = m.d_min / 2, hmin = m.vdw.h_min > 0 ? m.vdw.h_min : 0.4e-9;
     // dF/dh of the active colloidal terms (terms/lists.h)
@@ -235,11 +257,15 @@ TimeScales time_scales(const Model& m) {
       return k;
     };
     // restoring stiffness: largest -dF/dh on a log grid from h_min to beyond the cut-off
-    const double hmax = std::max({20 * hmin, 2 * m.colloid_gap, m.on.double_layer ? 20 / m.dl.kappa : 0.0});
+    const double hmax =
+        std::max({20 * hmin, 2 * m.colloid_gap, m.on.double_layer ? 20 / m.dl.kappa : 0.0});
     double k_rest = 0, h_at = hmin;
     for (int q = 0; q <= 400; ++q) {
       const double h = hmin * std::pow(hmax / hmin, q / 400.0);
-      if (-dfdh(h) > k_rest) { k_rest = -dfdh(h); h_at = h; }
+      if (-dfdh(h) > k_rest) {
+        k_rest = -dfdh(h);
+        h_at = h;
+      }
     }
     if (m.on.van_der_waals)
       ts.vdw_omega = std::sqrt(std::abs(terms::VanDerWaals::dfdr(m, a, 2 * a + hmin)) / m_eff);
@@ -249,7 +275,8 @@ TimeScales time_scales(const Model& m) {
     w << "restoring DLVO stiffness -dF/dh = " << k_rest << " N/m at h = " << h_at
       << " m, omega = " << ts.colloid_omega << " 1/s";
     if (k_rest > 0)
-      consider(stable_omega_dt(m.integrator, 1.0) / ts.colloid_omega, "colloidal forces near contact", w.str());
+      consider(stable_omega_dt(m.integrator, 1.0) / ts.colloid_omega,
+               "colloidal forces near contact", w.str());
   }
   // dipoles: stiffness dF/dr = 4 F/r of the head-to-tail force at contact
   if (m.on.dipole) {
@@ -264,8 +291,7 @@ TimeScales time_scales(const Model& m) {
   return ts;
 }
 
-void derive_intervals(Model& m, int neighbor, int moment, int analysis,
-                      int flow) {
+void derive_intervals(Model& m, int neighbor, int moment, int analysis, int flow) {
   // steps in which a particle at the impact speed moves `frac` diameters
   const double per_step = impact_speed(m) * m.dt;
   auto steps_for = [&](double frac) {

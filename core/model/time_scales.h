@@ -39,24 +39,24 @@ void update_near_gap(Model& m);
 void derive_far_interval(Model& m, int every);
 
 struct TimeScales {
-  double contact_omega = 0;    // omega_0 = sqrt(1.5 k_n sqrt(lambda_max)/m*) [1/s] (docs/physics.md §4.2)
-  double lambda_max = 0;       // expected largest overlap [m]
-  double tau_p = 0;            // drag response time rho_s d^2/(18 eta) [s] (docs/physics.md §2.2)
-  double colloid_omega = 0;    // largest restoring DLVO stiffness -dF/dh > 0 over h >= h_min [1/s]
-  double vdw_omega = 0;        // sqrt(|dF/dh|/m*) of van der Waals at h_min: anti-restoring,
-                               // reported, not a stability limit (time_scales.cc) [1/s]
-  double dipole_omega = 0;     // dipole force stiffness at contact [1/s]
-  double dt_rayleigh = 0;      // Rayleigh time step (Hertz material only) [s]
-  double dt_stable = 0;        // smallest stability limit of the chosen integrator [s]
-  std::string limited_by;      // "contact", "drag", "van der Waals", ...
-  std::string detail;          // the numbers behind it
+  double contact_omega =
+      0;  // omega_0 = sqrt(1.5 k_n sqrt(lambda_max)/m*) [1/s] (docs/physics.md §4.2)
+  double lambda_max = 0;     // expected largest overlap [m]
+  double tau_p = 0;          // drag response time rho_s d^2/(18 eta) [s] (docs/physics.md §2.2)
+  double colloid_omega = 0;  // largest restoring DLVO stiffness -dF/dh > 0 over h >= h_min [1/s]
+  double vdw_omega = 0;      // sqrt(|dF/dh|/m*) of van der Waals at h_min: anti-restoring,
+                             // reported, not a stability limit (time_scales.cc) [1/s]
+  double dipole_omega = 0;   // dipole force stiffness at contact [1/s]
+  double dt_rayleigh = 0;    // Rayleigh time step (Hertz material only) [s]
+  double dt_stable = 0;      // smallest stability limit of the chosen integrator [s]
+  std::string limited_by;    // "contact", "drag", "van der Waals", ...
+  std::string detail;        // the numbers behind it
 };
 
 TimeScales time_scales(const Model& m);
 
 // update intervals in steps (paper 3.2): a user value wins; else derived from how far a
 // particle moves at the impact speed in one step.
-void derive_intervals(Model& m, int neighbor, int moment, int analysis,
-                      int flow);
+void derive_intervals(Model& m, int neighbor, int moment, int analysis, int flow);
 
 }  // namespace magfilt

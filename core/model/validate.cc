@@ -5,10 +5,10 @@
 #include <cmath>
 #include <optional>
 
+#include "core/api.h"
+#include "core/format.h"
 #include "core/model/compile.h"
 #include "core/model/estimate.h"
-#include "core/format.h"
-#include "core/api.h"
 #include "core/model/scene_spec.h"
 #include "core/utf8.h"
 
@@ -26,25 +26,31 @@ struct Checker {
   // v in the interval; open ends say "(", closed "["; a lower bound of 0 with open end
   // reads "must be > 0".
   void in(const std::string& path, double v, double lo, double hi, bool lo_open, bool hi_open) {
-    const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+    const bool ok =
+        std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
     if (ok) return;
     add(path, "must be in " + std::string(lo_open ? "(" : "[") + num(lo) + ", " + num(hi) +
                   (hi_open ? ")" : "]") + " (got " + num(v) + ")");
   }
   void positive(const std::string& path, double v, double hi) {
     if (std::isfinite(v) && v > 0 && v <= hi) return;
-    if (!(v > 0)) add(path, "must be > 0 (got " + num(v) + ")");
-    else add(path, "must be in (0, " + num(hi) + "] (got " + num(v) + ")");
+    if (!(v > 0))
+      add(path, "must be > 0 (got " + num(v) + ")");
+    else
+      add(path, "must be in (0, " + num(hi) + "] (got " + num(v) + ")");
   }
   // v against the field's spec: 0 passes where it means a default; a range (0, hi] without
   // a default reads "must be > 0"; `max` replaces the bound of a max_field.
-  void range(const std::string& path, double v, const v1::FieldSpec& s, std::optional<double> max = {}) {
+  void range(const std::string& path, double v, const v1::FieldSpec& s,
+             std::optional<double> max = {}) {
     if (v == 0 && spec::zero_is_default(s)) return;
     const double lo = s.has_min() ? s.min() : -INFINITY;
-    const double hi = max ? *max : !s.max_field().empty() ? spec::value_at(scene, s.max_field())
-                                 : s.has_max()           ? s.max()
-                                                         : INFINITY;
-    if (lo == 0 && s.min_exclusive() && !spec::zero_is_default(s) && !s.max_exclusive() && hi < INFINITY) {
+    const double hi = max                      ? *max
+                      : !s.max_field().empty() ? spec::value_at(scene, s.max_field())
+                      : s.has_max()            ? s.max()
+                                               : INFINITY;
+    if (lo == 0 && s.min_exclusive() && !spec::zero_is_default(s) && !s.max_exclusive() &&
+        hi < INFINITY) {
       positive(path, v, hi);
     } else {
       in(path, v, lo, hi, s.min_exclusive(), s.max_exclusive());
@@ -82,12 +88,13 @@ void check_explicit(Checker& c, const v1::Scene& sc) {
     c.field(e, base, "x_m");
     c.field(e, base, "y_m");
     // spec range_text: [d/2, domain.liquid_height_m]
-    if (d.liquid_height_m() > 0) c.in(base + ".z_m", e.z_m(), di / 2, d.liquid_height_m(), false, false);
+    if (d.liquid_height_m() > 0)
+      c.in(base + ".z_m", e.z_m(), di / 2, d.liquid_height_m(), false, false);
     // the three components share one message
     for (double v : {e.vx_m_per_s(), e.vy_m_per_s(), e.vz_m_per_s()}) {
       if (!std::isfinite(v) || v < vspec.min() || v > vspec.max()) {
-        c.add(base + ".v", "velocity components must be in [" + num(vspec.min()) + ", " + num(vspec.max()) +
-                               "] m/s (got " + num(v) + ")");
+        c.add(base + ".v", "velocity components must be in [" + num(vspec.min()) + ", " +
+                               num(vspec.max()) + "] m/s (got " + num(v) + ")");
         break;
       }
     }
@@ -98,7 +105,8 @@ void check_explicit(Checker& c, const v1::Scene& sc) {
 // holds almost none of it never yields a diameter (a NORMAL law with sigma > 0 truncated to
 // [d, d] drew forever)
 void check_truncation(Checker& c, const v1::Particles& p) {
-  const bool normal = p.distribution() == v1::NORMAL, log_normal = p.distribution() == v1::LOG_NORMAL;
+  const bool normal = p.distribution() == v1::NORMAL,
+             log_normal = p.distribution() == v1::LOG_NORMAL;
   const double d = p.diameter_m(), sigma = normal ? p.diameter_sigma_m() : p.diameter_sigma_ln();
   if (!(normal || log_normal) || !(sigma > 0) || !(d > 0)) return;
   const double lo = p.diameter_min_m() ? p.diameter_min_m() : d / 2;
@@ -109,10 +117,11 @@ void check_truncation(Checker& c, const v1::Particles& p) {
   const double mass = 0.5 * (std::erf(b / M_SQRT2) - std::erf(a / M_SQRT2));
   constexpr double kMinMass = 0.01;
   if (!(mass >= kMinMass))
-    c.add("particles.diameter_min_m", "the truncation [" + num(lo) + ", " + num(hi) + "] m holds " + num(mass) +
-                                          " of the size law; at least " + num(kMinMass) +
-                                          " is needed to draw the diameters: widen [diameter_min_m, diameter_max_m] "
-                                          "or lower the sigma (0 gives diameter_m alone)");
+    c.add("particles.diameter_min_m",
+          "the truncation [" + num(lo) + ", " + num(hi) + "] m holds " + num(mass) +
+              " of the size law; at least " + num(kMinMass) +
+              " is needed to draw the diameters: widen [diameter_min_m, diameter_max_m] "
+              "or lower the sigma (0 gives diameter_m alone)");
 }
 
 }  // namespace
@@ -120,8 +129,11 @@ void check_truncation(Checker& c, const v1::Particles& p) {
 std::vector<FieldError> check_scene_fields(const v1::Scene& sc) {
   std::vector<FieldError> out;
   Checker c{sc, out};
-  if (const std::string why = utf8_problem(sc.name()); !why.empty()) c.add("name", why);
-  else if (utf8_length(sc.name()) > 200) c.add("name", "must be at most 200 characters (got " + std::to_string(utf8_length(sc.name())) + ")");
+  if (const std::string why = utf8_problem(sc.name()); !why.empty())
+    c.add("name", why);
+  else if (utf8_length(sc.name()) > 200)
+    c.add("name",
+          "must be at most 200 characters (got " + std::to_string(utf8_length(sc.name())) + ")");
 
   const auto& d = sc.domain();
   c.fields(d, "domain");
@@ -135,29 +147,42 @@ std::vector<FieldError> check_scene_fields(const v1::Scene& sc) {
     const double lo = p.diameter_min_m() ? p.diameter_min_m() : p.diameter_m() / 2;
     const double hi = p.diameter_max_m() ? p.diameter_max_m() : 2 * p.diameter_m();
     if (!(lo > 0 && lo <= p.diameter_m() && hi >= p.diameter_m()))
-      c.add("particles.diameter_min_m", "must satisfy 0 < diameter_min_m <= diameter_m <= diameter_max_m (got " +
-                                            num(lo) + ", " + num(p.diameter_m()) + ", " + num(hi) + ")");
+      c.add("particles.diameter_min_m",
+            "must satisfy 0 < diameter_min_m <= diameter_m <= diameter_max_m (got " + num(lo) +
+                ", " + num(p.diameter_m()) + ", " + num(hi) + ")");
   }
   check_truncation(c, p);
   // count 0 with a liquid height given is an explicit empty run (pure filter medium)
-  if (p.explicit__size() == 0 && p.count() == 0 && p.solids_volume_fraction() == 0 && d.liquid_height_m() == 0)
-    c.add("particles.count", "must be > 0 (or set particles.solids_volume_fraction, or list particles.explicit, or give domain.liquid_height_m for a run without particles)");
-  if (p.explicit__size() == 0 && d.liquid_height_m() == 0 && !(p.solids_volume_fraction() > 0 && p.count() > 0))
-    c.add("domain.liquid_height_m", "must be > 0 unless both particles.count and particles.solids_volume_fraction are set (got 0)");
+  if (p.explicit__size() == 0 && p.count() == 0 && p.solids_volume_fraction() == 0 &&
+      d.liquid_height_m() == 0)
+    c.add("particles.count",
+          "must be > 0 (or set particles.solids_volume_fraction, or list particles.explicit, or "
+          "give domain.liquid_height_m for a run without particles)");
+  if (p.explicit__size() == 0 && d.liquid_height_m() == 0 &&
+      !(p.solids_volume_fraction() > 0 && p.count() > 0))
+    c.add("domain.liquid_height_m",
+          "must be > 0 unless both particles.count and particles.solids_volume_fraction are set "
+          "(got 0)");
   // the count a solids fraction or a list gives is bounded like particles.count: drawing
   // and placing more would exhaust memory before any limit is checked
   const double n_max = spec::of(spec::field(*v1::Particles::descriptor(), "count"))->max();
   if (p.explicit__size() > n_max)
-    c.add("particles.explicit", "at most " + num(n_max) + " particles (got " + std::to_string(p.explicit__size()) + ")");
+    c.add("particles.explicit",
+          "at most " + num(n_max) + " particles (got " + std::to_string(p.explicit__size()) + ")");
   else if (p.count() == 0 && estimate_particle_count(sc) > n_max)
-    c.add("particles.solids_volume_fraction", "gives about " + num(estimate_particle_count(sc)) +
-                                                  " particles in the domain; at most " + num(n_max) +
-                                                  " (particles.count's maximum): lower it or the domain (got " +
-                                                  num(p.solids_volume_fraction()) + ")");
+    c.add("particles.solids_volume_fraction",
+          "gives about " + num(estimate_particle_count(sc)) + " particles in the domain; at most " +
+              num(n_max) + " (particles.count's maximum): lower it or the domain (got " +
+              num(p.solids_volume_fraction()) + ")");
   check_explicit(c, sc);
-  const double dmax = p.diameter_max_m() ? p.diameter_max_m() : p.diameter_m() * (p.distribution() > 1 ? 2 : 1);
-  if (d.lx_m() > 0 && d.lx_m() < 3 * dmax) c.add("domain.lx_m", "must be >= 3 particle diameters (" + num(3 * dmax) + " m) (got " + num(d.lx_m()) + ")");
-  if (d.ly_m() > 0 && d.ly_m() < 3 * dmax) c.add("domain.ly_m", "must be >= 3 particle diameters (" + num(3 * dmax) + " m) (got " + num(d.ly_m()) + ")");
+  const double dmax =
+      p.diameter_max_m() ? p.diameter_max_m() : p.diameter_m() * (p.distribution() > 1 ? 2 : 1);
+  if (d.lx_m() > 0 && d.lx_m() < 3 * dmax)
+    c.add("domain.lx_m",
+          "must be >= 3 particle diameters (" + num(3 * dmax) + " m) (got " + num(d.lx_m()) + ")");
+  if (d.ly_m() > 0 && d.ly_m() < 3 * dmax)
+    c.add("domain.ly_m",
+          "must be >= 3 particle diameters (" + num(3 * dmax) + " m) (got " + num(d.ly_m()) + ")");
 
   const auto& k = sc.contact();
   const bool force_eq = k.stiffness_model() == v1::FORCE_EQUILIBRIUM ||
@@ -171,22 +196,29 @@ std::vector<FieldError> check_scene_fields(const v1::Scene& sc) {
   }
   c.fields(k, "contact");
   if (k.friction_dynamic() > k.friction_static())
-    c.add("contact.friction_dynamic", "must be <= contact.friction_static (" + num(k.friction_static()) + ") (got " + num(k.friction_dynamic()) + ")");
+    c.add("contact.friction_dynamic", "must be <= contact.friction_static (" +
+                                          num(k.friction_static()) + ") (got " +
+                                          num(k.friction_dynamic()) + ")");
   // force equilibrium puts the overlap at F_max at lambda_0: the failure threshold must
   // lie above it, or a run fails at its own design load
   if (force_eq) {
     const double lam = spec::or_default(k, "lambda0_rel");
     const double lim = spec::or_default(k, "max_overlap_rel");
     if (lam > 0 && lim > 0 && lam >= lim)
-      c.add("contact.lambda0_rel", "must be < contact.max_overlap_rel (" + num(lim) + "), the overlap at which a run fails (got " + num(lam) + ")");
+      c.add("contact.lambda0_rel", "must be < contact.max_overlap_rel (" + num(lim) +
+                                       "), the overlap at which a run fails (got " + num(lam) +
+                                       ")");
   }
 
   c.fields(sc.dlvo(), "dlvo");
 
   const auto& g = sc.magnetic();
   c.fields(g, "magnetic");
-  if ((g.law() == v1::LANGEVIN || g.law() == v1::FROEHLICH_KENNELLY) && g.b_t() > 0 && !(g.saturation_a_m2_per_kg() > 0))
-    c.add("magnetic.saturation_a_m2_per_kg", "must be > 0 for a saturating magnetization law (got " + num(g.saturation_a_m2_per_kg()) + ")");
+  if ((g.law() == v1::LANGEVIN || g.law() == v1::FROEHLICH_KENNELLY) && g.b_t() > 0 &&
+      !(g.saturation_a_m2_per_kg() > 0))
+    c.add("magnetic.saturation_a_m2_per_kg",
+          "must be > 0 for a saturating magnetization law (got " + num(g.saturation_a_m2_per_kg()) +
+              ")");
   if (g.b_t() > 0 && !(g.mass_susceptibility_m3_per_kg() > 0))
     c.add("magnetic.mass_susceptibility_m3_per_kg", "must be > 0 when magnetic.b_t > 0 (got 0)");
 
@@ -195,7 +227,9 @@ std::vector<FieldError> check_scene_fields(const v1::Scene& sc) {
   const bool flow = pr.mode() == v1::CONSTANT_PRESSURE || pr.mode() == v1::CONSTANT_RATE ||
                     (pr.mode() == v1::FLOW_MODE_UNSPECIFIED && pr.pressure_pa() > 0);
   if (flow) c.field(pr, "process", "medium_resistance_per_m");
-  if (pr.mode() == v1::CONSTANT_PRESSURE && !(pr.pressure_pa() > 0)) c.add("process.pressure_pa", "must be > 0 for CONSTANT_PRESSURE (got " + num(pr.pressure_pa()) + ")");
+  if (pr.mode() == v1::CONSTANT_PRESSURE && !(pr.pressure_pa() > 0))
+    c.add("process.pressure_pa",
+          "must be > 0 for CONSTANT_PRESSURE (got " + num(pr.pressure_pa()) + ")");
   if (pr.mode() == v1::CONSTANT_RATE) c.field(pr, "process", "filtrate_velocity_m_per_s");
 
   const auto& n = sc.numerics();
@@ -203,8 +237,10 @@ std::vector<FieldError> check_scene_fields(const v1::Scene& sc) {
 
   const auto& s = sc.stop();
   c.fields(s, "stop");
-  if (s.end_time_s() > 0 && n.sample_interval_s() > 0 && s.end_time_s() / n.sample_interval_s() > 1e6)
-    c.add("numerics.sample_interval_s", "must give at most 1e6 samples over stop.end_time_s (got " + num(s.end_time_s() / n.sample_interval_s()) + ")");
+  if (s.end_time_s() > 0 && n.sample_interval_s() > 0 &&
+      s.end_time_s() / n.sample_interval_s() > 1e6)
+    c.add("numerics.sample_interval_s", "must give at most 1e6 samples over stop.end_time_s (got " +
+                                            num(s.end_time_s() / n.sample_interval_s()) + ")");
   return out;
 }
 

@@ -8,8 +8,8 @@
 #include "core/filtration/flow.h"
 #include "core/filtration/porosity.h"
 #include "core/filtration/tortuosity.h"
-#include "core/step/step.h"
 #include "core/model/time_scales.h"
+#include "core/step/step.h"
 
 namespace magfilt {
 

@@ -58,7 +58,10 @@ inline Grid make_grid(const Model& m, const State& s, double reach) {
   double zmin = 0, zmax = 0;
   if (!s.x.empty()) {
     zmin = zmax = s.x[0].z();
-    for (const auto& p : s.x) { zmin = std::min(zmin, p.z()); zmax = std::max(zmax, p.z()); }
+    for (const auto& p : s.x) {
+      zmin = std::min(zmin, p.z());
+      zmax = std::max(zmax, p.z());
+    }
   }
   g.nx = std::max(1, static_cast<int>(m.lx / reach));
   g.ny = std::max(1, static_cast<int>(m.ly / reach));

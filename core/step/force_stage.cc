@@ -14,7 +14,8 @@ namespace magfilt {
 
 Vec3 fluid_velocity(const Model& m, const FlowState& f, double z) {
   if (!m.on.flow || f.u == 0) return Vec3::Zero();
-  // interstitial velocity u/eps inside the profiled bed, superficial u above it (docs/physics.md §6.5)
+  // interstitial velocity u/eps inside the profiled bed, superficial u above it (docs/physics.md
+  // §6.5)
   double eps = 1.0;
   if (f.profile_dz > 0 && z >= 0) {
     const auto k = static_cast<size_t>(z / f.profile_dz);
@@ -27,18 +28,17 @@ namespace {
 
 // contact of particle i with a flat wall (filter medium below, liquid surface above).
 // same soft-sphere law as between particles (paper 3.2), wall at rest, m* = m_i, R* = a_i.
-inline void wall_contact(const Model& m, State& s, int i, double overlap, const Vec3& n,
-                         Vec3* xi, double dt, bool commit, Vec3& fi, Vec3& ti,
-                         double& max_overlap) {
+inline void wall_contact(const Model& m, State& s, int i, double overlap, const Vec3& n, Vec3* xi,
+                         double dt, bool commit, Vec3& fi, Vec3& ti, double& max_overlap) {
   const double a = m.radius[i];
   Vec3 v_rel = s.v[i];
   if (m.on.rotation) v_rel += s.omega[i].cross(-a * n);
-  const forces::ContactKinematics k{overlap, n, v_rel, m.mass[i], a};
-  const double fn = forces::normal_force(m.contact, k);
+  const laws::ContactKinematics k{overlap, n, v_rel, m.mass[i], a};
+  const double fn = laws::normal_force(m.contact, k);
   fi += fn * n;
   // tangential history exists only with friction (xi null without it)
   if (xi) {
-    const Vec3 ft = forces::tangential_force(m.contact, k, fn, dt, *xi, commit);
+    const Vec3 ft = laws::tangential_force(m.contact, k, fn, dt, *xi, commit);
     fi += ft;
     if (m.on.rotation) ti += (-a * n).cross(ft);
   }
@@ -72,11 +72,15 @@ struct BodyRange<std::tuple<T...>> {
       const double z = s.x[i].z();
       Vec3* wall_xi = m.on.tangential ? &s.wall_hist[i] : nullptr;
       Vec3* top_xi = m.on.tangential ? &s.top_hist[i] : nullptr;
-      if (z < a) wall_contact(m, s, i, a - z, Vec3(0, 0, 1), wall_xi, dt, commit, s.f[i], ti, max_overlap);
-      else if (commit && wall_xi) wall_xi->setZero();
+      if (z < a)
+        wall_contact(m, s, i, a - z, Vec3(0, 0, 1), wall_xi, dt, commit, s.f[i], ti, max_overlap);
+      else if (commit && wall_xi)
+        wall_xi->setZero();
       if (top > 0 && z > top - a)
-        wall_contact(m, s, i, z - (top - a), Vec3(0, 0, -1), top_xi, dt, commit, s.f[i], ti, max_overlap);
-      else if (commit && top_xi) top_xi->setZero();
+        wall_contact(m, s, i, z - (top - a), Vec3(0, 0, -1), top_xi, dt, commit, s.f[i], ti,
+                     max_overlap);
+      else if (commit && top_xi)
+        top_xi->setZero();
       if (m.on.rotation) s.torque[i] += ti;
     }
     // the far dipole part, held between its updates (terms/dipole.h)
@@ -96,13 +100,16 @@ BodyFn body_fn(const Model& m) {
 
 void compute_far_forces(const Model& m, State& s, ThreadPool* pool) {
   auto body = [&](int, int begin, int end) { terms::MagneticDipole::far_range(m, s, begin, end); };
-  if (pool) pool->for_chunks(m.n, body);
-  else body(0, 0, m.n);
+  if (pool)
+    pool->for_chunks(m.n, body);
+  else
+    body(0, 0, m.n);
 }
 
 void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool* pool) {
   // the far dipole part at its interval (every evaluation when it is 1), held between
-  if (m.on.dipole && (m.dipole_far_every <= 1 || (s.step % m.dipole_far_every == 0 && s.far_step != s.step))) {
+  if (m.on.dipole &&
+      (m.dipole_far_every <= 1 || (s.step % m.dipole_far_every == 0 && s.far_step != s.step))) {
     compute_far_forces(m, s, pool);
     s.far_step = s.step;
   }

@@ -13,7 +13,8 @@ class ThreadPool;
 // computes s.f (and s.torque with rotation) at the current s.x, s.v, s.omega, on the
 // caller's pool (nullptr: this thread). commit_history == false evaluates without
 // changing per-contact history (predictors). bit-identical for any pool size.
-void compute_forces(const Model& m, State& s, double dt, bool commit_history, ThreadPool* pool = nullptr);
+void compute_forces(const Model& m, State& s, double dt, bool commit_history,
+                    ThreadPool* pool = nullptr);
 
 // the far dipole part (terms/dipole.h) into s.f_far at the current positions and moments.
 void compute_far_forces(const Model& m, State& s, ThreadPool* pool = nullptr);

@@ -9,8 +9,8 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "core/step/force_stage.h"
 #include "core/laws/contact.h"
+#include "core/step/force_stage.h"
 #include "core/step/parallel.h"
 
 namespace magfilt {
@@ -33,10 +33,14 @@ void linear_test_forces(const Model& m, State& s, double k, double c) {
 
 const char* integrator_name(IntegratorKind kind) {
   switch (kind) {
-    case IntegratorKind::kVelocityVerlet: return "velocity Verlet";
-    case IntegratorKind::kAbm3: return "Adams-Bashforth-Moulton 3 (PECE)";
-    case IntegratorKind::kBeeman: return "Beeman";
-    case IntegratorKind::kEuler: return "explicit Euler";
+    case IntegratorKind::kVelocityVerlet:
+      return "velocity Verlet";
+    case IntegratorKind::kAbm3:
+      return "Adams-Bashforth-Moulton 3 (PECE)";
+    case IntegratorKind::kBeeman:
+      return "Beeman";
+    case IntegratorKind::kEuler:
+      return "explicit Euler";
   }
   return "?";
 }
@@ -44,9 +48,9 @@ const char* integrator_name(IntegratorKind kind) {
 namespace {
 
 // velocity Verlet (the DEM standard, as in LAMMPS/LIGGGHTS): kick-drift-force-kick, the
-// force taken at (x(t+dt), v(t+dt/2)); this is the variant of the stability table of docs/physics.md §5.2.
-// the stokes drag c (u - v) is linear in v: the second half kick takes it at the new
-// velocity (solved in closed form from s.f alone, trapezoidal in the drag), so the drag
+// force taken at (x(t+dt), v(t+dt/2)); this is the variant of the stability table of
+// docs/physics.md §5.2. the stokes drag c (u - v) is linear in v: the second half kick takes it at
+// the new velocity (solved in closed form from s.f alone, trapezoidal in the drag), so the drag
 // part is second-order accurate and free of a drag step limit (dt/tau_p <= 2 keeps it
 // monotone), where the plain kick is first order (amplification 1 - dt/tau_p).
 // per-particle updates, chunked over the caller's pool (bit-identical for any count)
@@ -102,7 +106,8 @@ struct Probe {
     m.mass = m.inv_mass = m.radius = {1.0};
     m.on.drag = relaxation;
     m.drag_coef = {relaxation ? 1.0 : 0.0};
-    for (auto* v : {&s.x, &s.v, &s.f, &s.a1, &s.a2, &s.v1, &s.v2, &s.xs, &s.vs}) v->assign(1, Vec3::Zero());
+    for (auto* v : {&s.x, &s.v, &s.f, &s.a1, &s.a2, &s.v1, &s.v2, &s.xs, &s.vs})
+      v->assign(1, Vec3::Zero());
     if (!relaxation) comp.push_back(&s.x[0].x());
     comp.push_back(&s.v[0].x());
     comp.push_back(&s.f[0].x());
@@ -150,21 +155,37 @@ std::map<std::pair<int, double>, double> g_cache;
 void integrate_step(const Model& m, State& s, ThreadPool* pool) {
   auto dem = [&] { compute_forces(m, s, m.dt, true, pool); };
   switch (m.integrator) {
-    case IntegratorKind::kVelocityVerlet: velocity_verlet(m, s, pool, dem); break;
-    case IntegratorKind::kEuler: euler(m, s, dem); break;
+    case IntegratorKind::kVelocityVerlet:
+      velocity_verlet(m, s, pool, dem);
+      break;
+    case IntegratorKind::kEuler:
+      euler(m, s, dem);
+      break;
     // ABM3 and Beeman: see integrate_multistep.cc
-    case IntegratorKind::kAbm3: step_abm3(m, s, pool); break;
-    case IntegratorKind::kBeeman: step_beeman(m, s, pool); break;
+    case IntegratorKind::kAbm3:
+      step_abm3(m, s, pool);
+      break;
+    case IntegratorKind::kBeeman:
+      step_beeman(m, s, pool);
+      break;
   }
 }
 
 void integrate_step_linear(const Model& m, State& s, double k, double c) {
   auto lin = [&] { linear_test_forces(m, s, k, c); };
   switch (m.integrator) {
-    case IntegratorKind::kVelocityVerlet: velocity_verlet(m, s, nullptr, lin); break;
-    case IntegratorKind::kEuler: euler(m, s, lin); break;
-    case IntegratorKind::kAbm3: step_abm3_linear(m, s, k, c); break;
-    case IntegratorKind::kBeeman: step_beeman_linear(m, s, k, c); break;
+    case IntegratorKind::kVelocityVerlet:
+      velocity_verlet(m, s, nullptr, lin);
+      break;
+    case IntegratorKind::kEuler:
+      euler(m, s, lin);
+      break;
+    case IntegratorKind::kAbm3:
+      step_abm3_linear(m, s, k, c);
+      break;
+    case IntegratorKind::kBeeman:
+      step_beeman_linear(m, s, k, c);
+      break;
   }
 }
 
@@ -176,7 +197,9 @@ double stable_omega_dt_zeta(IntegratorKind kind, double zeta) {
   }
   Probe p(kind, false);
   // amplitude growth per radian of the oscillation above 1e-3
-  auto bad = [&](double h) { return p.eigenvalues(h, zeta, false).cwiseAbs().maxCoeff() - 1 > 1e-3 * h; };
+  auto bad = [&](double h) {
+    return p.eigenvalues(h, zeta, false).cwiseAbs().maxCoeff() - 1 > 1e-3 * h;
+  };
   const double h = first_failure(bad, 0.01, 4.0);
   std::lock_guard<std::mutex> lock(g_cache_mu);
   g_cache[key] = h;
@@ -184,7 +207,7 @@ double stable_omega_dt_zeta(IntegratorKind kind, double zeta) {
 }
 
 double stable_omega_dt(IntegratorKind kind, double e) {
-  return stable_omega_dt_zeta(kind, -forces::damping_beta(std::clamp(e, 1e-6, 1.0)));
+  return stable_omega_dt_zeta(kind, -laws::damping_beta(std::clamp(e, 1e-6, 1.0)));
 }
 
 double stable_relaxation_dt(IntegratorKind kind) {

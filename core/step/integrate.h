@@ -27,7 +27,8 @@ void integrate_step_linear(const Model& m, State& s, double k, double c);
 double stable_omega_dt_zeta(IntegratorKind kind, double zeta);
 
 // the same for restitution e of a linear spring-dashpot, zeta = -ln e/sqrt(ln^2 e + pi^2)
-// (docs/physics.md §5.2 table; e.g. velocity verlet 2.00, 1.93, 1.61, 1.41 at e = 1, 0.9, 0.5, 0.3).
+// (docs/physics.md §5.2 table; e.g. velocity verlet 2.00, 1.93, 1.61, 1.41 at e = 1, 0.9, 0.5,
+// 0.3).
 double stable_omega_dt(IntegratorKind kind, double restitution);
 
 // the largest dt/tau for a pure relaxation v' = -v/tau (drag) at which the scheme is

@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/step/force_stage.h"
 #include "core/model/model.h"
+#include "core/step/force_stage.h"
 #include "core/step/state.h"
 
 namespace magfilt {
@@ -27,8 +27,8 @@ struct AbmWeights {
   double am[3];
 };
 constexpr AbmWeights kAbm[3] = {
-    {{1, 0, 0}, {0.5, 0.5, 0}},                                           // heun
-    {{1.5, -0.5, 0}, {5.0 / 12, 8.0 / 12, -1.0 / 12}},                    // AB2 / AM3
+    {{1, 0, 0}, {0.5, 0.5, 0}},                                            // heun
+    {{1.5, -0.5, 0}, {5.0 / 12, 8.0 / 12, -1.0 / 12}},                     // AB2 / AM3
     {{23.0 / 12, -16.0 / 12, 5.0 / 12}, {5.0 / 12, 8.0 / 12, -1.0 / 12}},  // AB3 / AM3
 };
 
@@ -70,8 +70,8 @@ void abm3(const Model& m, State& s, Eval&& eval) {
   }
   if (m.on.rotation)
     for (int i = 0; i < m.n; ++i)
-      s.omega[i] = s.ws[i] + dt * (w.am[0] * m.inv_inertia[i] * s.torque[i] +
-                                   w.am[1] * s.aw1[i] + w.am[2] * s.aw2[i]);
+      s.omega[i] = s.ws[i] + dt * (w.am[0] * m.inv_inertia[i] * s.torque[i] + w.am[1] * s.aw1[i] +
+                                   w.am[2] * s.aw2[i]);
   // evaluate at the corrected state
   eval(true);
   ++s.history_steps;
@@ -108,8 +108,8 @@ void beeman(const Model& m, State& s, Eval&& eval) {
     s.v[i] = s.vs[i] + (dt / 6.0) * (2.0 * m.inv_mass[i] * s.f[i] + 5.0 * s.a1[i] - s.a2[i]);
   if (m.on.rotation)
     for (int i = 0; i < m.n; ++i)
-      s.omega[i] = s.ws[i] + (dt / 6.0) * (2.0 * m.inv_inertia[i] * s.torque[i] +
-                                           5.0 * s.aw1[i] - s.aw2[i]);
+      s.omega[i] =
+          s.ws[i] + (dt / 6.0) * (2.0 * m.inv_inertia[i] * s.torque[i] + 5.0 * s.aw1[i] - s.aw2[i]);
   ++s.history_steps;
 }
 

@@ -16,8 +16,14 @@ void wrap_positions(const Model& m, State& s) {
     p.x() -= m.lx * kx;
     p.y() -= m.ly * ky;
     // floor can return lx exactly for tiny negative inputs
-    if (p.x() >= m.lx) { p.x() -= m.lx; kx += 1; }
-    if (p.y() >= m.ly) { p.y() -= m.ly; ky += 1; }
+    if (p.x() >= m.lx) {
+      p.x() -= m.lx;
+      kx += 1;
+    }
+    if (p.y() >= m.ly) {
+      p.y() -= m.ly;
+      ky += 1;
+    }
     // the shift each particle took: the history carry-over re-keys its contacts by it
     s.wrap_sx[i] = static_cast<int>(kx);
     s.wrap_sy[i] = static_cast<int>(ky);
@@ -144,7 +150,8 @@ void reserve_lists(const Model& m, State& s) {
   // cells: the grid spans at most the liquid height (plus the walls' overlap) in z
   double rmax = 0;
   for (double r : m.radius) rmax = std::max(rmax, r);
-  const double reach = 2 * rmax + std::min(m.near_gap, m.far_gap > 0 ? m.far_gap : m.near_gap) + m.skin;
+  const double reach =
+      2 * rmax + std::min(m.near_gap, m.far_gap > 0 ? m.far_gap : m.near_gap) + m.skin;
   const size_t nx = std::max(1, static_cast<int>(m.lx / reach));
   const size_t ny = std::max(1, static_cast<int>(m.ly / reach));
   const size_t nz = static_cast<size_t>(std::max(m.liquid_height0, m.d_max) / reach) + 3;

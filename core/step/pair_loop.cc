@@ -41,8 +41,8 @@ struct Rows<std::tuple<T...>, kRot> {
                std::is_same_v<T, terms::MagneticDipole>));
   static constexpr bool kTorque = kRot != 0 && (... || std::is_same_v<T, terms::ContactTangential>);
 
-  static void run(const Model& m, State& s, double dt, bool commit, bool scatter, int begin, int end,
-                  double& max_overlap) {
+  static void run(const Model& m, State& s, double dt, bool commit, bool scatter, int begin,
+                  int end, double& max_overlap) {
     PairList& L = s.near;
     PairScratch& w = s.pair;
     const terms::PairCtx c{m, w.hot.data(), w.mom.data(), L.hist.data(), dt, commit};
@@ -101,8 +101,8 @@ void pair_rows(const Model& m, State& s, double dt, bool commit, bool scatter, i
                double& max_overlap) {
   const unsigned mask = terms::active_mask<terms::PairTerms>(m);
   const unsigned rot = m.on.rotation ? 1 : 0;
-  terms::Dispatch<terms::PairTerms, 1, RowsTable>::pick(mask, rot)(m, s, dt, commit, scatter, begin, end,
-                                                                 max_overlap);
+  terms::Dispatch<terms::PairTerms, 1, RowsTable>::pick(mask, rot)(m, s, dt, commit, scatter, begin,
+                                                                   end, max_overlap);
 }
 
 void reduce_pairs(const Model& m, State& s, int begin, int end) {

@@ -43,7 +43,8 @@ ThreadPool::~ThreadPool() {
 
 int ThreadPool::chunks_for(int n, int min_per_chunk) const {
   if (threads_ <= 1 || n <= 0) return 1;
-  return std::clamp(n / std::max(1, min_per_chunk), 1, std::min(kMaxChunks, kChunksPerThread * threads_));
+  return std::clamp(n / std::max(1, min_per_chunk), 1,
+                    std::min(kMaxChunks, kChunksPerThread * threads_));
 }
 
 int ThreadPool::parts_for(int n, int min_per_part) const {

@@ -9,9 +9,9 @@
 // any thread count with either. dispatching a call allocates nothing.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
-#include <algorithm>
 #include <thread>
 #include <vector>
 

@@ -30,9 +30,14 @@ struct PairList {
   // near list with friction only. one per contact.
   std::vector<Vec3> hist;
   std::vector<int> rev_offset, rev_k;  // near list: entries by partner (rows + 1, size())
-  double cutoff = 0;  // list radius = interaction cut-off + skin [m]
+  double cutoff = 0;                   // list radius = interaction cut-off + skin [m]
   int builds = 0;
-  void clear_entries() { j.clear(); sx.clear(); sy.clear(); hist.clear(); }
+  void clear_entries() {
+    j.clear();
+    sx.clear();
+    sy.clear();
+    hist.clear();
+  }
   int size() const { return static_cast<int>(j.size()); }
 };
 
@@ -60,13 +65,13 @@ struct PairScratch {
 
 // flow and cake quantities (updated at the flow / analysis intervals).
 struct FlowState {
-  double liquid_height = 0;     // [m]
-  double filtrate_volume = 0;   // [m^3]
-  double u = 0;                 // superficial velocity [m/s]
-  double u0 = 0;                // first superficial velocity, for stop.min_rate_fraction
-  double pressure = 0;          // [Pa]
-  double cake_resistance = 0;   // R_c [1/m]
-  double cake_height = 0;       // [m]
+  double liquid_height = 0;    // [m]
+  double filtrate_volume = 0;  // [m^3]
+  double u = 0;                // superficial velocity [m/s]
+  double u0 = 0;               // first superficial velocity, for stop.min_rate_fraction
+  double pressure = 0;         // [Pa]
+  double cake_resistance = 0;  // R_c [1/m]
+  double cake_height = 0;      // [m]
   double cake_porosity = 0;
   int64_t cake_particles = 0;
   double tortuosity_used = 0;
@@ -103,7 +108,7 @@ struct State {
   std::vector<Vec3> wall_hist, top_hist;
   // magnetic moments (FIXED: along the field; MUTUAL: iterated) and the local fields
   std::vector<Vec3> m, h_scratch;
-  forces::MutualResult mutual;
+  laws::MutualResult mutual;
 
   // integrator history (multistep schemes): previous accelerations / derivatives.
   std::vector<Vec3> a1, a2, aw1, aw2;  // a(t-dt), a(t-2dt), alpha(t-dt), alpha(t-2dt)
@@ -115,7 +120,7 @@ struct State {
   PairList near, far;
   std::vector<Vec3> x_at_build, x_at_far_build;
   std::vector<int> cell_head, cell_next;  // cell-list scratch
-  std::vector<int> wrap_sx, wrap_sy;  // box lengths each particle moved by at the last wrap
+  std::vector<int> wrap_sx, wrap_sy;      // box lengths each particle moved by at the last wrap
   // spatial order of the near list (cell order at the last build): slot -> particle id.
   // ids, and every per-particle array of the state, keep the scene's order.
   std::vector<int> slot_id;

@@ -17,14 +17,14 @@ double kinetic_energy(const Model& m, const State& s) {
 void update_moments(const Model& m, State& s) {
   if (!m.on.mutual_dipole) return;
   const PairList& L = s.far;
-  forces::NeighborCsr csr{L.offset, L.j, L.sx, L.sy, m.lx, m.ly};
-  forces::MutualOptions opt;
+  laws::NeighborCsr csr{L.offset, L.j, L.sx, L.sy, m.lx, m.ly};
+  laws::MutualOptions opt;
   opt.tol = m.mag.mutual_tol;
   opt.max_iterations = m.mag.mutual_max_iter;
   opt.cutoff = m.dipole_cutoff;
   opt.warm_start = s.step > 0;
-  s.mutual = forces::solve_mutual_moments(s.x, m.mass, m.mag.h0 * m.mag.dir, m.mag.law, csr, opt,
-                                          s.m, s.h_scratch);
+  s.mutual = laws::solve_mutual_moments(s.x, m.mass, m.mag.h0 * m.mag.dir, m.mag.law, csr, opt, s.m,
+                                        s.h_scratch);
 }
 
 void initialize(const Model& m, State& s, ThreadPool* pool) {

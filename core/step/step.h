@@ -18,12 +18,12 @@ void initialize(const Model& m, State& s, ThreadPool* pool = nullptr);
 void step(const Model& m, State& s, ThreadPool* pool = nullptr);
 
 // stages, each at its own interval (also called by initialize()).
-void update_moments(const Model& m, State& s);   // mutual-dipole model (docs/physics.md §3.5)
+void update_moments(const Model& m, State& s);  // mutual-dipole model (docs/physics.md §3.5)
 // liquid flow (flow_stage.cc): u from the cake resistance at the flow interval; the
 // filtrate volume and the liquid surface advance every step with the current u.
 void flow_stage(const Model& m, State& s);
 void advance_filtrate(const Model& m, State& s);
-void analysis_stage(const Model& m, State& s);   // analysis_stage.cc
+void analysis_stage(const Model& m, State& s);  // analysis_stage.cc
 
 double kinetic_energy(const Model& m, const State& s);
 

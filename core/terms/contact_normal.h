@@ -32,9 +32,9 @@ struct ContactNormal {
     if constexpr (kRot) v_rel += si.w.cross(-p.ai * n) - sj.w.cross(p.aj * n);
     const double overlap = rc - p.r;
     p.touching = true;
-    p.kin = forces::ContactKinematics{overlap, n, v_rel, si.mass * sj.mass / (si.mass + sj.mass),
-                                      p.ai * p.aj / rc};
-    p.fn = forces::normal_force(c.m.contact, p.kin);
+    p.kin = laws::ContactKinematics{overlap, n, v_rel, si.mass * sj.mass / (si.mass + sj.mass),
+                                    p.ai * p.aj / rc};
+    p.fn = laws::normal_force(c.m.contact, p.kin);
     out.f += p.fn * n;
     out.overlap_rel = overlap / (2 * std::min(p.ai, p.aj));
   }

@@ -24,7 +24,7 @@ struct ContactTangential {
       if (c.commit) xi.setZero();
       return;
     }
-    const Vec3 ft = forces::tangential_force(c.m.contact, p.kin, p.fn, c.dt, xi, c.commit);
+    const Vec3 ft = laws::tangential_force(c.m.contact, p.kin, p.fn, c.dt, xi, c.commit);
     out.f += ft;
     if constexpr (kRot) out.c += p.kin.n.cross(ft);
   }

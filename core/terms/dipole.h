@@ -26,9 +26,7 @@ struct MagneticDipole {
     return m.rho_s * phys::sphere_volume(m.d_max) * m.mag.specific_m_bound;
   }
   // head-to-tail, the largest dipole force at distance r: 6 mu_0 m^2/(4 pi r^4)
-  static double max_force(double mom, double r) {
-    return forces::head_to_tail_force(mom, mom, r);
-  }
+  static double max_force(double mom, double r) { return laws::head_to_tail_force(mom, mom, r); }
   // the near list must hold every pair closer than the split, also the smallest pair
   static double cutoff_gap(const Model& m) {
     return m.dipole_split > 0 ? std::max(0.0, m.dipole_split - m.d_min) : 0.0;
@@ -41,14 +39,14 @@ struct MagneticDipole {
   // head-to-tail dF/dr = 4 F/r of particles of mass `mass` at centre distance r
   static double dfdr(const Model& m, double mass, double r) {
     const double mom = mass * m.mag.specific_m_bound;
-    return 4 * forces::head_to_tail_force(mom, mom, r) / r;
+    return 4 * laws::head_to_tail_force(mom, mom, r) / r;
   }
 
   template <bool kRot>
   [[gnu::always_inline]] static void add(const PairCtx& c, Pair& p, PairOut& out) {
     const double rs = c.m.dipole_split;
     if (p.r2 >= rs * rs) return;
-    out.f += forces::dipole_force(c.mom[p.p], c.mom[p.q], p.d);
+    out.f += laws::dipole_force(c.mom[p.p], c.mom[p.q], p.d);
   }
 
   // the far part over the full far list for particles [begin, end) (ids), into s.f_far:
@@ -64,7 +62,7 @@ struct MagneticDipole {
         const Vec3 d = s.x[i] - s.x[j] - Vec3(L.sx[k] * m.lx, L.sy[k] * m.ly, 0.0);
         const double r2 = d.squaredNorm();
         if (r2 < rs2 || r2 >= rc2) continue;
-        fi += forces::dipole_force(s.m[i], s.m[j], d);
+        fi += laws::dipole_force(s.m[i], s.m[j], d);
       }
       s.f_far[i] = fi;
     }

@@ -20,17 +20,18 @@ struct DoubleLayer : ColloidTerm<DoubleLayer> {
   // scalar force along n_ij [N], positive pushes i away from j
   static double force(const Model& m, double ai, double aj, double r) {
     const double r_born = ai + aj + m.vdw.h_min;
-    return forces::force(m.dl, ai, aj, r > r_born ? r : r_born);
+    return laws::force(m.dl, ai, aj, r > r_born ? r : r_born);
   }
   // the largest pair (d_max) bounds every other pair's force at a given gap
   static double cutoff_gap(const Model& m) {
-    return forces::cutoff_gap(m.dl, m.d_max / 2, m.f_ref, m.force_tolerance);
+    return laws::cutoff_gap(m.dl, m.d_max / 2, m.f_ref, m.force_tolerance);
   }
   // F = C a^2 (1/r^2 + kappa/r) e^(-kappa h)
   //   -> dF/dr = -C a^2 e^(-kappa h) (2/r^3 + 2 kappa/r^2 + kappa^2/r)
   static double dfdr(const Model& m, double a, double r) {
     const double k = m.dl.kappa;
-    return -m.dl.C * a * a * std::exp(-k * (r - 2 * a)) * (2 / (r * r * r) + 2 * k / (r * r) + k * k / r);
+    return -m.dl.C * a * a * std::exp(-k * (r - 2 * a)) *
+           (2 / (r * r * r) + 2 * k / (r * r) + k * k / r);
   }
 };
 

@@ -12,7 +12,7 @@ struct GravityBuoyancy {
   static constexpr const char* kSource = "paper eq. 2";
   static bool active(const Model& m) { return m.on.gravity; }
   static Vec3 force(const Model& m, const State&, int i) {
-    return forces::gravity_buoyancy(m.mass[i], m.rho_s, m.rho_l, m.gravity);
+    return laws::gravity_buoyancy(m.mass[i], m.rho_s, m.rho_l, m.gravity);
   }
 };
 

@@ -25,14 +25,16 @@ using BodyTerms = std::tuple<GravityBuoyancy, StokesDrag, MagneticExternal>;
 
 // pair forces on the near list, in evaluation order (the tangential term reads the
 // normal term's kinematics): add<kRot>(ctx, pair, out)
-using PairTerms = std::tuple<ContactNormal, ContactTangential, DoubleLayer, VanDerWaals, MagneticDipole>;
+using PairTerms =
+    std::tuple<ContactNormal, ContactTangential, DoubleLayer, VanDerWaals, MagneticDipole>;
 
 // calls f.template operator()<T>() for every T of the tuple, in order
 template <class Tuple, class F>
 constexpr void for_each_term(F&& f) {
   [&]<std::size_t... I>(std::index_sequence<I...>) {
     (f.template operator()<std::tuple_element_t<I, Tuple>>(), ...);
-  }(std::make_index_sequence<std::tuple_size_v<Tuple>>{});
+  }
+  (std::make_index_sequence<std::tuple_size_v<Tuple>>{});
 }
 
 // bit I set when term I of the tuple is active in the model
@@ -47,12 +49,14 @@ unsigned active_mask(const Model& m) {
 }
 
 // the tuple of the terms of Tuple selected by Mask
-template <class Tuple, unsigned Mask, class Seq = std::make_index_sequence<std::tuple_size_v<Tuple>>>
+template <class Tuple, unsigned Mask,
+          class Seq = std::make_index_sequence<std::tuple_size_v<Tuple>>>
 struct Subset;
 template <class Tuple, unsigned Mask, std::size_t... I>
 struct Subset<Tuple, Mask, std::index_sequence<I...>> {
   using type = decltype(std::tuple_cat(
-      std::conditional_t<((Mask >> I) & 1u) != 0, std::tuple<std::tuple_element_t<I, Tuple>>, std::tuple<>>{}...));
+      std::conditional_t<((Mask >> I) & 1u) != 0, std::tuple<std::tuple_element_t<I, Tuple>>,
+                         std::tuple<>>{}...));
 };
 
 // terms whose active() is always true (static constexpr bool kAlways) are in every
@@ -96,7 +100,7 @@ constexpr unsigned extract(unsigned mask, unsigned slots) {
 // holds exactly the active terms.
 template <class Tuple, int kExtraBits, class Fn>
 struct Dispatch {
-  static constexpr unsigned kAll = (1u << std::tuple_size_v<Tuple>) - 1;
+  static constexpr unsigned kAll = (1u << std::tuple_size_v<Tuple>)-1;
   static constexpr unsigned kAlways = always_mask<Tuple>();
   static constexpr unsigned kFree = kAll & ~kAlways;
   static constexpr int kFreeBits = __builtin_popcount(kFree);
@@ -107,7 +111,8 @@ struct Dispatch {
         typename Subset<Tuple, kAlways | deposit(B & ((1u << kFreeBits) - 1), kFree)>::type,
         (B >> kFreeBits)>()...};
   }
-  static constexpr auto kTable = make(std::make_index_sequence<(std::size_t{1} << (kFreeBits + kExtraBits))>{});
+  static constexpr auto kTable =
+      make(std::make_index_sequence<(std::size_t{1} << (kFreeBits + kExtraBits))>{});
   static Ptr pick(unsigned mask, unsigned extra) {
     return kTable[extract(mask, kFree) | (extra << kFreeBits)];
   }

@@ -15,7 +15,7 @@ struct MagneticExternal {
   static constexpr const char* kSource = "paper eq. 4 (F = |m| grad|B|)";
   static bool active(const Model& m) { return m.on.magnetic_external; }
   static Vec3 force(const Model& m, const State&, int i) {
-    return forces::magnetic_external(m.moment[i], Vec3(0, 0, m.mag.grad_b));
+    return laws::magnetic_external(m.moment[i], Vec3(0, 0, m.mag.grad_b));
   }
 };
 

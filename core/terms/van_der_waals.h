@@ -12,15 +12,16 @@ namespace magfilt::terms {
 
 struct VanDerWaals : ColloidTerm<VanDerWaals> {
   static constexpr const char* kName = "van_der_waals";
-  static constexpr const char* kSource = "paper eq. 6 (exact Hamaker sphere-sphere) + Born minimum separation";
+  static constexpr const char* kSource =
+      "paper eq. 6 (exact Hamaker sphere-sphere) + Born minimum separation";
   static bool active(const Model& m) { return m.on.van_der_waals; }
 
   // scalar force along n_ij [N], negative pulls i towards j
   static double force(const Model& m, double ai, double aj, double r) {
-    return forces::force(m.vdw, ai, aj, r);
+    return laws::force(m.vdw, ai, aj, r);
   }
   static double cutoff_gap(const Model& m) {
-    return forces::cutoff_gap(m.vdw, m.d_max / 2, m.f_ref, m.force_tolerance);
+    return laws::cutoff_gap(m.vdw, m.d_max / 2, m.f_ref, m.force_tolerance);
   }
   // F = -(H/6) 64 a^6 r/(D1^2 D2^2)  ->  dF/dr = F (1/r - 4 r/D1 - 4 r/D2)
   static double dfdr(const Model& m, double a, double r) {

@@ -25,23 +25,27 @@ struct Collision {
 };
 
 // reduced mass and radius, and the normal stiffness of the contact
-struct Pair { double m_eff, r_eff, kn; };
+struct Pair {
+  double m_eff, r_eff, kn;
+};
 Pair pair_of(bool wall, bool hertz) {
   const double m = kRho * std::numbers::pi * kD * kD * kD / 6, a = kD / 2;
   Pair p{wall ? m : m / 2, wall ? a : a / 2, 0};
   const double e_star = kE / (2 * (1 - kNu * kNu));  // identical materials (compile.cc)
-  p.kn = hertz ? (4.0 / 3.0) * e_star * std::sqrt(p.r_eff)
-               : kFmax / std::pow(kLam0Rel * kD, 1.5);
+  p.kn = hertz ? (4.0 / 3.0) * e_star * std::sqrt(p.r_eff) : kFmax / std::pow(kLam0Rel * kD, 1.5);
   return p;
 }
 
 // independent reference: m* x'' = -k x^1.5 - eta(x) x', eta = 2 sqrt(5/6)|beta|
-// sqrt(1.5 m* k sqrt(x)) (docs/physics.md §4.3), x(0) = 0, x'(0) = v; RK4 with 2e5 steps per contact.
+// sqrt(1.5 m* k sqrt(x)) (docs/physics.md §4.3), x(0) = 0, x'(0) = v; RK4 with 2e5 steps per
+// contact.
 Collision reference(const Pair& p, double e, double v) {
-  const double le = std::log(e), beta = std::abs(le) / std::sqrt(le * le + std::numbers::pi * std::numbers::pi);
+  const double le = std::log(e),
+               beta = std::abs(le) / std::sqrt(le * le + std::numbers::pi * std::numbers::pi);
   auto acc = [&](double x, double xd) {
     if (x <= 0) return 0.0;
-    const double eta = 2 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(1.5 * p.m_eff * p.kn * std::sqrt(x));
+    const double eta =
+        2 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(1.5 * p.m_eff * p.kn * std::sqrt(x));
     return (-p.kn * std::pow(x, 1.5) - eta * xd) / p.m_eff;
   };
   const double t_est = 3.3 * std::pow(p.m_eff / p.kn, 0.4) * std::pow(v, -0.2);
@@ -59,7 +63,8 @@ Collision reference(const Pair& p, double e, double v) {
   }
 }
 
-v1::Scene scene(bool wall, bool hertz, double e, double dt, IntegratorKind kind = IntegratorKind::kVelocityVerlet) {
+v1::Scene scene(bool wall, bool hertz, double e, double dt,
+                IntegratorKind kind = IntegratorKind::kVelocityVerlet) {
   v1::Scene sc;
   sc.set_name(wall ? "particle-wall collision" : "two-particle collision");
   auto* d = sc.mutable_domain();
@@ -81,9 +86,11 @@ v1::Scene scene(bool wall, bool hertz, double e, double dt, IntegratorKind kind 
   auto* c = sc.mutable_contact();
   c->set_restitution(e);
   if (hertz) {
-    c->set_stiffness_model(v1::HERTZ_MATERIAL), c->set_youngs_modulus_pa(kE), c->set_poisson_ratio(kNu);
+    c->set_stiffness_model(v1::HERTZ_MATERIAL), c->set_youngs_modulus_pa(kE),
+        c->set_poisson_ratio(kNu);
   } else {
-    c->set_stiffness_model(v1::FORCE_EQUILIBRIUM), c->set_f_max_n(kFmax), c->set_lambda0_rel(kLam0Rel);
+    c->set_stiffness_model(v1::FORCE_EQUILIBRIUM), c->set_f_max_n(kFmax),
+        c->set_lambda0_rel(kLam0Rel);
   }
   sc.mutable_process()->set_mode(v1::NO_FLOW);
   sc.mutable_numerics()->set_dt_s(dt);
@@ -102,7 +109,9 @@ Collision simulate(const v1::Scene& sc, bool wall, double* ke_ratio = nullptr) {
   State s = make_state(m);
   initialize(m, s);
   const double ke0 = kinetic_energy(m, s);
-  auto gap = [&] { return wall ? s.x[0].z() - m.radius[0] : (s.x[1] - s.x[0]).norm() - 2 * m.radius[0]; };
+  auto gap = [&] {
+    return wall ? s.x[0].z() - m.radius[0] : (s.x[1] - s.x[0]).norm() - 2 * m.radius[0];
+  };
   auto vn = [&] { return wall ? -s.v[0].z() : s.v[0].x() - s.v[1].x(); };  // approach speed
   const double v_in = vn();
   double g_prev = gap(), t_in = -1, t_out = -1;
@@ -110,7 +119,10 @@ Collision simulate(const v1::Scene& sc, bool wall, double* ke_ratio = nullptr) {
     step(m, s);
     const double g = gap();
     if (t_in < 0 && g < 0) t_in = s.t - m.dt * (-g) / (g_prev - g);
-    if (t_in >= 0 && g >= 0) { t_out = s.t - m.dt * g / (g - g_prev); break; }
+    if (t_in >= 0 && g >= 0) {
+      t_out = s.t - m.dt * g / (g - g_prev);
+      break;
+    }
     g_prev = g;
   }
   step(m, s);  // free flight: the velocity no longer changes
@@ -118,18 +130,23 @@ Collision simulate(const v1::Scene& sc, bool wall, double* ke_ratio = nullptr) {
   return {-vn() / v_in, t_out - t_in};
 }
 
-struct Case { bool wall; bool hertz; };
+struct Case {
+  bool wall;
+  bool hertz;
+};
 class Collisions : public ::testing::TestWithParam<Case> {};
 
 std::string label(const Case& c) {
-  return std::string(c.wall ? "particle-wall" : "two-particle") + (c.hertz ? ", HERTZ_MATERIAL" : ", FORCE_EQUILIBRIUM");
+  return std::string(c.wall ? "particle-wall" : "two-particle") +
+         (c.hertz ? ", HERTZ_MATERIAL" : ", FORCE_EQUILIBRIUM");
 }
 
 TEST_P(Collisions, ElasticContactTimeIsHertz) {
   const Case c = GetParam();
   const Pair p = pair_of(c.wall, c.hertz);
   const double v = c.wall ? kV : 2 * kV;
-  // docs/physics.md §4.6: t_H = 2.868 (m*^2/(R* E*^2 v))^(1/5) with E* = 3 k_n/(4 sqrt(R*)) (= E* for hertz)
+  // docs/physics.md §4.6: t_H = 2.868 (m*^2/(R* E*^2 v))^(1/5) with E* = 3 k_n/(4 sqrt(R*)) (= E*
+  // for hertz)
   const double e_star = 3 * p.kn / (4 * std::sqrt(p.r_eff));
   const double t_h = 2.868 * std::pow(p.m_eff * p.m_eff / (p.r_eff * e_star * e_star * v), 0.2);
   const Collision got = simulate(scene(c.wall, c.hertz, 1.0, t_h / 500), c.wall);
@@ -137,7 +154,8 @@ TEST_P(Collisions, ElasticContactTimeIsHertz) {
   // plus the linear interpolation of the crossings: 1e-3 relative
   EXPECT_NEAR(got.t_contact, t_h, 1e-3 * t_h) << label(c);
   EXPECT_NEAR(got.e, 1.0, 1e-4) << label(c);  // verlet: energy error O(dt^2) ~ 1e-5
-  testing::record_validation("elastic contact time, " + label(c), "docs/physics.md §4.6: Hertz t_H = 2.868 (m*^2/(R* E*^2 v))^(1/5)",
+  testing::record_validation("elastic contact time, " + label(c),
+                             "docs/physics.md §4.6: Hertz t_H = 2.868 (m*^2/(R* E*^2 v))^(1/5)",
                              t_h, got.t_contact, 1e-3, true, "s");
 }
 
@@ -155,29 +173,36 @@ TEST_P(Collisions, RestitutionAndDampedContactTime) {
     // damping, measured error ~ 0.5 dt/t_c in e (1e-3 at 500 steps per contact); 2e-3
     EXPECT_NEAR(got.e, e, 2e-3) << label(c) << ", e = " << e;
     EXPECT_NEAR(got.t_contact, ref.t_contact, 2e-3 * ref.t_contact) << label(c) << ", e = " << e;
-    testing::record_validation("rebound restitution e = " + std::to_string(e).substr(0, 3) + ", " + label(c),
-                               "requested e (docs/physics.md §4.3: Tsuji damping, Antypov & Elliott mapping)", e, got.e, 2e-3, false, "-");
-    testing::record_validation("damped contact time e = " + std::to_string(e).substr(0, 3) + ", " + label(c),
-                               "RK4 of m* x'' = -k x^1.5 - eta(x) x'", ref.t_contact, got.t_contact, 2e-3, true, "s");
+    testing::record_validation(
+        "rebound restitution e = " + std::to_string(e).substr(0, 3) + ", " + label(c),
+        "requested e (docs/physics.md §4.3: Tsuji damping, Antypov & Elliott mapping)", e, got.e,
+        2e-3, false, "-");
+    testing::record_validation(
+        "damped contact time e = " + std::to_string(e).substr(0, 3) + ", " + label(c),
+        "RK4 of m* x'' = -k x^1.5 - eta(x) x'", ref.t_contact, got.t_contact, 2e-3, true, "s");
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(All, Collisions,
-                         ::testing::Values(Case{false, true}, Case{false, false}, Case{true, true}, Case{true, false}),
+                         ::testing::Values(Case{false, true}, Case{false, false}, Case{true, true},
+                                           Case{true, false}),
                          [](const auto& info) {
-                           return std::string(info.param.wall ? "Wall" : "Pair") + (info.param.hertz ? "Hertz" : "ForceEquilibrium");
+                           return std::string(info.param.wall ? "Wall" : "Pair") +
+                                  (info.param.hertz ? "Hertz" : "ForceEquilibrium");
                          });
 
 // the clamp decision (contact.h): with F_n clamped at >= 0 the same mapping misses e.
 TEST(ContactRestitution, ClampingTheNormalForceBreaksTheMapping) {
   const Pair p = pair_of(false, true);
-  const double e = 0.5, le = std::log(e), beta = -le / std::sqrt(le * le + std::numbers::pi * std::numbers::pi);
+  const double e = 0.5, le = std::log(e),
+               beta = -le / std::sqrt(le * le + std::numbers::pi * std::numbers::pi);
   // semi-implicit RK-free check: velocity verlet with 1e5 steps on the clamped law
   double x = 0, xd = 2 * kV;
   const double h = reference(p, e, 2 * kV).t_contact / 1e5;
   auto acc = [&](double xx, double vv) {
     if (xx <= 0) return 0.0;
-    const double eta = 2 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(1.5 * p.m_eff * p.kn * std::sqrt(xx));
+    const double eta =
+        2 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(1.5 * p.m_eff * p.kn * std::sqrt(xx));
     return std::min(0.0, -p.kn * std::pow(xx, 1.5) - eta * vv) / p.m_eff;
   };
   double a = acc(x, xd);

@@ -1,13 +1,13 @@
-// contact_tangential_test.cc: tangential contact (paper eq. 12-16, docs/physics.md §4.4): stick below
-// mu_s F_n, slide at mu_d F_n above (evaluator), and a sphere launched sideways on the
-// filter medium: with rotation it reaches rolling at v = 5/7 v0 (I = 2/5 m a^2, any mu);
-// without rotation it decelerates at mu_d g'.
+// contact_tangential_test.cc: tangential contact (paper eq. 12-16, docs/physics.md §4.4): stick
+// below mu_s F_n, slide at mu_d F_n above (evaluator), and a sphere launched sideways on the filter
+// medium: with rotation it reaches rolling at v = 5/7 v0 (I = 2/5 m a^2, any mu); without rotation
+// it decelerates at mu_d g'.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/model/compile.h"
 #include "core/laws/contact.h"
+#include "core/model/compile.h"
 #include "core/step/step.h"
 #include "tests/core/validation_record.h"
 
@@ -18,24 +18,27 @@ TEST(ContactTangential, SticksBelowStaticLimitSlidesAbove) {
   ContactModel c;
   c.hertz_material = false;
   c.kt_const = 100, c.mu_static = 0.5, c.mu_dynamic = 0.3;
-  const forces::ContactKinematics k{1e-8, Eigen::Vector3d(0, 0, 1), Eigen::Vector3d::Zero(), 1e-12, 5e-6};
+  const laws::ContactKinematics k{1e-8, Eigen::Vector3d(0, 0, 1), Eigen::Vector3d::Zero(), 1e-12,
+                                  5e-6};
   const double fn = 1e-6;
   // stick: spring 0.9 mu_s F_n, no motion -> F_t = -k_t xi exactly, history kept
   Eigen::Vector3d xi(0.9 * c.mu_static * fn / c.kt_const, 0, 0);
   const Eigen::Vector3d xi0 = xi;
-  Eigen::Vector3d ft = forces::tangential_force(c, k, fn, 1e-9, xi, true);
+  Eigen::Vector3d ft = laws::tangential_force(c, k, fn, 1e-9, xi, true);
   EXPECT_NEAR(ft.x(), -c.kt_const * xi0.x(), 1e-15);  // same arithmetic, rounding only
   EXPECT_NEAR((xi - xi0).norm(), 0, 1e-20);
   // slide: spring 1.1 mu_s F_n -> |F_t| = mu_d F_n opposite the spring, xi shortened
   xi = Eigen::Vector3d(1.1 * c.mu_static * fn / c.kt_const, 0, 0);
-  ft = forces::tangential_force(c, k, fn, 1e-9, xi, true);
+  ft = laws::tangential_force(c, k, fn, 1e-9, xi, true);
   EXPECT_NEAR(ft.x(), -c.mu_dynamic * fn, 1e-18);
   EXPECT_NEAR(std::abs(ft.y()) + std::abs(ft.z()), 0, 1e-20);
   EXPECT_NEAR(xi.x(), c.mu_dynamic * fn / c.kt_const, 1e-15);
 }
 
 // a 10 um bead on the medium under gravity (no drag: dry), pushed sideways at v0
-struct Slide { double v_final, decel; };
+struct Slide {
+  double v_final, decel;
+};
 Slide launch(bool rotation, double mu, double t_end) {
   v1::Scene sc;
   sc.set_name("sliding sphere");
@@ -47,8 +50,10 @@ Slide launch(bool rotation, double mu, double t_end) {
   auto* q = p->add_explicit_();
   q->set_x_m(1e-5), q->set_y_m(5e-5), q->set_z_m(5e-6), q->set_vx_m_per_s(1e-3);
   auto* c = sc.mutable_contact();
-  c->set_stiffness_model(v1::HERTZ_MATERIAL), c->set_youngs_modulus_pa(1e9), c->set_poisson_ratio(0.3);
-  c->set_restitution(0.5), c->set_friction_static(mu), c->set_friction_dynamic(mu), c->set_rotation(rotation);
+  c->set_stiffness_model(v1::HERTZ_MATERIAL), c->set_youngs_modulus_pa(1e9),
+      c->set_poisson_ratio(0.3);
+  c->set_restitution(0.5), c->set_friction_static(mu), c->set_friction_dynamic(mu),
+      c->set_rotation(rotation);
   sc.mutable_process()->set_mode(v1::NO_FLOW);
   sc.mutable_stop()->set_end_time_s(1);
   const Model m = compile(sc);
@@ -71,8 +76,9 @@ TEST(ContactTangential, SlidingSphereRollsAtFiveSevenths) {
     // classic result v = 5/7 v0 for a solid sphere; the contact spring's elastic
     // stick-slip phase shifts it by ~k_t-period effects, 1e-3 relative
     EXPECT_NEAR(r.v_final, 5.0 / 7.0 * v0, 1e-3 * v0) << "mu = " << mu;
-    testing::record_validation("rolling speed of a sliding sphere, mu = " + std::to_string(mu).substr(0, 3),
-                               "analytic: 5/7 v0 (I = 2/5 m a^2)", 5.0 / 7.0 * v0, r.v_final, 1e-3, true, "m/s");
+    testing::record_validation(
+        "rolling speed of a sliding sphere, mu = " + std::to_string(mu).substr(0, 3),
+        "analytic: 5/7 v0 (I = 2/5 m a^2)", 5.0 / 7.0 * v0, r.v_final, 1e-3, true, "m/s");
   }
 }
 
@@ -82,7 +88,9 @@ TEST(ContactTangential, SlidingWithoutRotationDeceleratesAtMuG) {
   // deceleration mu_d F_n/m with F_n = m g' (buoyant weight, eq. 2) in steady contact;
   // the settling bounce at the start is over by t_end/4. 1e-3 relative
   EXPECT_NEAR(r.decel, mu * g, 1e-3 * mu * g);
-  testing::record_validation("sliding deceleration without rotation", "analytic: mu_d g (1 - rho_l/rho_s)", mu * g, r.decel, 1e-3, true, "m/s^2");
+  testing::record_validation("sliding deceleration without rotation",
+                             "analytic: mu_d g (1 - rho_l/rho_s)", mu * g, r.decel, 1e-3, true,
+                             "m/s^2");
 }
 
 }  // namespace

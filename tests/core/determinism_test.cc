@@ -24,10 +24,12 @@ v1::Scene settling_scene(int threads, uint64_t seed) {
   const std::string json = R"({"domain": {"lx_m": 0.005, "ly_m": 0.005},
     "fluid": {"viscosity_pa_s": 1.8e-5, "density_kg_m3": 1.2, "no_drag": true},
     "particles": {"density_kg_m3": 2500, "diameter_m": 0.001, "count": 200,
-                  "solids_volume_fraction": 0.3, "seed": )" + std::to_string(seed) + R"(},
+                  "solids_volume_fraction": 0.3, "seed": )" +
+                           std::to_string(seed) + R"(},
     "contact": {"stiffness_model": "FORCE_EQUILIBRIUM", "f_max_n": 0.002, "restitution": 0.5,
                 "friction_static": 0.3, "friction_dynamic": 0.3, "rotation": true},
-    "process": {"mode": "NO_FLOW"}, "numerics": {"threads": )" + std::to_string(threads) + R"(},
+    "process": {"mode": "NO_FLOW"}, "numerics": {"threads": )" +
+                           std::to_string(threads) + R"(},
     "stop": {"end_time_s": 1}})";
   v1::Scene sc;
   EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(json, &sc).ok()) << json;
@@ -46,7 +48,11 @@ uint64_t hash_state(const State& s) {
   return h;
 }
 
-struct Outcome { uint64_t hash; int parts; int contacts; };
+struct Outcome {
+  uint64_t hash;
+  int parts;
+  int contacts;
+};
 
 Outcome run(int threads, uint64_t seed) {
   const Model m = compile(settling_scene(threads, seed));
@@ -97,7 +103,9 @@ TEST(Determinism, PoolPartitionIsStaticAndCoversTheRange) {
   // many calls in a row (the per-step use): no lost wake-up, no deadlock
   long sum = 0;
   std::vector<long> part_sum(3, 0);
-  auto add = [&](int part, int b, int e) { for (int i = b; i < e; ++i) part_sum[part] += i; };
+  auto add = [&](int part, int b, int e) {
+    for (int i = b; i < e; ++i) part_sum[part] += i;
+  };
   for (int k = 0; k < 2000; ++k) pool.for_ranges(300, add);
   for (long v : part_sum) sum += v;
   EXPECT_EQ(sum, 2000L * (299L * 300 / 2));

@@ -8,8 +8,8 @@
 #include <sstream>
 #include <string>
 
-#include "core/model/compile.h"
 #include "core/api.h"
+#include "core/model/compile.h"
 
 namespace magfilt {
 namespace {
@@ -33,7 +33,8 @@ v1::Scene bouncing_bead(v1::Integrator integ, double restitution, double dt, boo
   auto* q = p->add_explicit_();
   q->set_x_m(5e-5), q->set_y_m(5e-5), q->set_z_m(1.5e-5), q->set_vz_m_per_s(-0.01);
   auto* c = sc.mutable_contact();
-  c->set_stiffness_model(v1::HERTZ_MATERIAL), c->set_youngs_modulus_pa(1e9), c->set_poisson_ratio(0.3);
+  c->set_stiffness_model(v1::HERTZ_MATERIAL), c->set_youngs_modulus_pa(1e9),
+      c->set_poisson_ratio(0.3);
   c->set_restitution(restitution);
   sc.mutable_process()->set_mode(v1::NO_FLOW);
   auto* n = sc.mutable_numerics();
@@ -62,7 +63,8 @@ void expect_failure_names_cause(const RunOutcome& out, double dt_stable) {
   std::ostringstream o;
   o.precision(3);
   o << dt_stable;
-  EXPECT_NE(out.error.find(o.str()), std::string::npos) << out.error << " (stable " << o.str() << ")";
+  EXPECT_NE(out.error.find(o.str()), std::string::npos)
+      << out.error << " (stable " << o.str() << ")";
   expect_finite(out);
 }
 

@@ -50,7 +50,8 @@ Bed lattice(int n, int layers) {
   Bed b;
   b.lx = b.ly = n * kD;
   for (int k = 0; k < layers; ++k)
-    for (int q = 0; q < n * n; ++q) b.add(Vec((q % n + 0.5) * kD, (q / n + 0.5) * kD, (k + 0.5) * kD));
+    for (int q = 0; q < n * n; ++q)
+      b.add(Vec((q % n + 0.5) * kD, (q / n + 0.5) * kD, (k + 0.5) * kD));
   return b;
 }
 
@@ -80,7 +81,8 @@ TEST(FiltrationCake, CakeDetectionFindsConnectedBedAndIgnoresSuspendedParticles)
   EXPECT_NEAR(c.mean_diameter, kD, 1e-18);
   EXPECT_NEAR(c.top, 4 * kD, 1e-9 * kD);
   testing::record_validation("cake top, 4x4x3 SC lattice + one particle resting on it",
-                             "geometry: top of the resting sphere, 4 d", 4 * kD, c.top, 1e-9 * kD, false, "m");
+                             "geometry: top of the resting sphere, 4 d", 4 * kD, c.top, 1e-9 * kD,
+                             false, "m");
 
   // a half list gives the same cake (union-find needs no symmetric adjacency)
   b.build_pairs(1e-9 * kD, true);
@@ -122,11 +124,13 @@ TEST(FiltrationCake, CakeHeightOfLatticeBed) {
     EXPECT_NEAR(c.height / kD, layers, 1e-9) << layers << " layers";
     // solid fraction of whole lattice periods: 1 - pi/6
     EXPECT_NEAR(c.porosity, 1 - std::numbers::pi / 6, 1e-9) << layers << " layers";
-    const std::string bed = "6x6 SC lattice, " + std::to_string(layers) + (layers == 1 ? " layer" : " layers");
-    testing::record_validation("cake height, " + bed, "cake.h: plane of the sphere tops, layers x d", layers,
+    const std::string bed =
+        "6x6 SC lattice, " + std::to_string(layers) + (layers == 1 ? " layer" : " layers");
+    testing::record_validation("cake height, " + bed,
+                               "cake.h: plane of the sphere tops, layers x d", layers,
                                c.height / kD, 1e-9, false, "d");
-    testing::record_validation("cake porosity, " + bed, "analytic: 1 - pi/6", 1 - std::numbers::pi / 6, c.porosity,
-                               1e-9, false, "-");
+    testing::record_validation("cake porosity, " + bed, "analytic: 1 - pi/6",
+                               1 - std::numbers::pi / 6, c.porosity, 1e-9, false, "-");
 
     // one loose particle resting on top (connected, so cake): h_c barely moves. bound from
     // cake.h: it adds <= (pi/6) d^3/(A d) = 0.0145 to phi_W, against a slope of phi_W at
@@ -140,8 +144,8 @@ TEST(FiltrationCake, CakeHeightOfLatticeBed) {
     EXPECT_LT(c2.height - c.height, 0.019 * kD) << layers << " layers";
     EXPECT_NEAR(c2.top, (layers + 1) * kD, 1e-9 * kD);  // the top itself jumps by d
     testing::record_validation("cake top, " + bed + " + one loose particle on top",
-                               "geometry: top of the loose sphere, (layers + 1) d", (layers + 1) * kD, c2.top,
-                               1e-9 * kD, false, "m");
+                               "geometry: top of the loose sphere, (layers + 1) d",
+                               (layers + 1) * kD, c2.top, 1e-9 * kD, false, "m");
   }
 }
 

@@ -11,8 +11,8 @@
 namespace magfilt::filtration {
 namespace {
 
-// a filtration with the parameters of docs/physics.md §6.3: A = 1e-8 m^2 (100 um box), dp = 1.6 bar,
-// eta = 1e-3 Pa s, alpha = 1e13 m/kg, c = 10 kg/m^3, R_m = 1e11 1/m
+// a filtration with the parameters of docs/physics.md §6.3: A = 1e-8 m^2 (100 um box), dp = 1.6
+// bar, eta = 1e-3 Pa s, alpha = 1e13 m/kg, c = 10 kg/m^3, R_m = 1e11 1/m
 struct Case {
   double area = 1e-8, dp = 1.6e5, eta = 1e-3, alpha = 1e13, c = 10, rm = 1e11;
   double a() const { return eta * alpha * c / (2 * area * area * dp); }
@@ -28,8 +28,8 @@ TEST(FiltrationRuth, RuthFitRecoversKnownLine) {
     v.push_back(ruth_volume(cs.a(), cs.b(), t.back()));
   }
   testing::record_validation("exact Ruth solution V(t) back in t = a V^2 + b V, t = 0.5 s",
-                             "docs/physics.md §6.3: Ruth t = a V^2 + b V", t[100], cs.a() * v[100] * v[100] + cs.b() * v[100], 1e-12,
-                             true, "s");
+                             "docs/physics.md §6.3: Ruth t = a V^2 + b V", t[100],
+                             cs.a() * v[100] * v[100] + cs.b() * v[100], 1e-12, true, "s");
   ASSERT_NEAR(cs.a() * v[100] * v[100] + cs.b() * v[100], t[100], 1e-12 * t[100]);
   const RuthFit f = fit_ruth(t, v);
   ASSERT_TRUE(f.ok());
@@ -37,18 +37,20 @@ TEST(FiltrationRuth, RuthFitRecoversKnownLine) {
   // exact data: only rounding of t/V (~1e-16 relative) -> 1e-6 is very loose
   EXPECT_NEAR(f.a / cs.a(), 1.0, 1e-6);
   EXPECT_NEAR(f.b / cs.b(), 1.0, 1e-6);
-  testing::record_validation("Ruth fit of exact data (200 points): slope a", "docs/physics.md §6.3: a = eta alpha c/(2 A^2 dp)",
-                             cs.a(), f.a, 1e-6, true, "s/m^6");
-  testing::record_validation("Ruth fit of exact data (200 points): intercept b", "docs/physics.md §6.3: b = eta R_m/(A dp)", cs.b(),
-                             f.b, 1e-6, true, "s/m^3");
+  testing::record_validation("Ruth fit of exact data (200 points): slope a",
+                             "docs/physics.md §6.3: a = eta alpha c/(2 A^2 dp)", cs.a(), f.a, 1e-6,
+                             true, "s/m^6");
+  testing::record_validation("Ruth fit of exact data (200 points): intercept b",
+                             "docs/physics.md §6.3: b = eta R_m/(A dp)", cs.b(), f.b, 1e-6, true,
+                             "s/m^3");
   EXPECT_GT(f.r2, 0.999999);
   const RuthCake k = ruth_cake(f, cs.area, cs.dp, cs.eta, cs.c);
   EXPECT_NEAR(k.alpha / cs.alpha, 1.0, 1e-6);
   EXPECT_NEAR(k.r_m / cs.rm, 1.0, 1e-6);
-  testing::record_validation("Ruth fit of exact data: specific cake resistance alpha", "data: alpha = 1e13 m/kg",
-                             cs.alpha, k.alpha, 1e-6, true, "m/kg");
-  testing::record_validation("Ruth fit of exact data: medium resistance R_m", "data: R_m = 1e11 1/m", cs.rm, k.r_m,
-                             1e-6, true, "1/m");
+  testing::record_validation("Ruth fit of exact data: specific cake resistance alpha",
+                             "data: alpha = 1e13 m/kg", cs.alpha, k.alpha, 1e-6, true, "m/kg");
+  testing::record_validation("Ruth fit of exact data: medium resistance R_m",
+                             "data: R_m = 1e11 1/m", cs.rm, k.r_m, 1e-6, true, "1/m");
 
   // skipping an initial transient that is off the line: the rest still fits exactly
   std::vector<double> vt = v;
@@ -58,10 +60,12 @@ TEST(FiltrationRuth, RuthFitRecoversKnownLine) {
   EXPECT_EQ(g.n_used, 161);
   EXPECT_NEAR(g.a / cs.a(), 1.0, 1e-6);
   EXPECT_NEAR(g.b / cs.b(), 1.0, 1e-6);
-  testing::record_validation("Ruth fit skipping a slow first 20 %: slope a", "docs/physics.md §6.3: a = eta alpha c/(2 A^2 dp)",
-                             cs.a(), g.a, 1e-6, true, "s/m^6");
-  testing::record_validation("Ruth fit skipping a slow first 20 %: intercept b", "docs/physics.md §6.3: b = eta R_m/(A dp)", cs.b(),
-                             g.b, 1e-6, true, "s/m^3");
+  testing::record_validation("Ruth fit skipping a slow first 20 %: slope a",
+                             "docs/physics.md §6.3: a = eta alpha c/(2 A^2 dp)", cs.a(), g.a, 1e-6,
+                             true, "s/m^6");
+  testing::record_validation("Ruth fit skipping a slow first 20 %: intercept b",
+                             "docs/physics.md §6.3: b = eta R_m/(A dp)", cs.b(), g.b, 1e-6, true,
+                             "s/m^3");
 }
 
 TEST(FiltrationRuth, RuthFitWithNoisyVolumes) {
@@ -80,10 +84,12 @@ TEST(FiltrationRuth, RuthFitWithNoisyVolumes) {
   // ~1.5e-4. bounds at ~7 sigma (seeds 1-8 give |da| <= 1.0e-3, |db| <= 3.7e-4)
   EXPECT_NEAR(f.a / cs.a(), 1.0, 3e-3);
   EXPECT_NEAR(f.b / cs.b(), 1.0, 1e-3);
-  testing::record_validation("Ruth fit, 400 points with 0.1 % noise on V: slope a", "docs/physics.md §6.3: a = eta alpha c/(2 A^2 dp)",
-                             cs.a(), f.a, 3e-3, true, "s/m^6");
-  testing::record_validation("Ruth fit, 400 points with 0.1 % noise on V: intercept b", "docs/physics.md §6.3: b = eta R_m/(A dp)",
-                             cs.b(), f.b, 1e-3, true, "s/m^3");
+  testing::record_validation("Ruth fit, 400 points with 0.1 % noise on V: slope a",
+                             "docs/physics.md §6.3: a = eta alpha c/(2 A^2 dp)", cs.a(), f.a, 3e-3,
+                             true, "s/m^6");
+  testing::record_validation("Ruth fit, 400 points with 0.1 % noise on V: intercept b",
+                             "docs/physics.md §6.3: b = eta R_m/(A dp)", cs.b(), f.b, 1e-3, true,
+                             "s/m^3");
   // R^2 = 1 - sigma_y^2 / var(y) with var(y) ~ (3.3e10)^2/12: 1 - 1e-4
   EXPECT_GT(f.r2, 0.9995);
   EXPECT_LT(f.r2, 1.0);
@@ -111,10 +117,10 @@ TEST(FiltrationRuth, RuthFitIllPosedIsFlagged) {
   ASSERT_TRUE(f.ok());
   EXPECT_NEAR(f.a, 0.0, 1e-6 * 1e9 / 1e-9);
   EXPECT_NEAR(f.b, 1e9, 1e-6);
-  testing::record_validation("Ruth fit without cake (V = t/b, 4 points): slope a", "analytic: a = 0", 0.0, f.a,
-                             1e-6 * 1e9 / 1e-9, false, "s/m^6");
-  testing::record_validation("Ruth fit without cake (V = t/b, 4 points): intercept b", "data: b = 1e9 s/m^3", 1e9, f.b,
-                             1e-6, false, "s/m^3");
+  testing::record_validation("Ruth fit without cake (V = t/b, 4 points): slope a",
+                             "analytic: a = 0", 0.0, f.a, 1e-6 * 1e9 / 1e-9, false, "s/m^6");
+  testing::record_validation("Ruth fit without cake (V = t/b, 4 points): intercept b",
+                             "data: b = 1e9 s/m^3", 1e9, f.b, 1e-6, false, "s/m^3");
   EXPECT_EQ(f.r2, 1.0);
 }
 

@@ -12,8 +12,8 @@
 
 #include <google/protobuf/util/json_util.h>
 
-#include "core/model/compile.h"
 #include "core/api.h"
+#include "core/model/compile.h"
 #include "tests/core/test_support.h"
 #include "tests/core/validation_record.h"
 
@@ -28,15 +28,16 @@ struct Collect : RunSink {
 // 150 beads of 10 um settling and filtered onto the medium at 10 kPa until the liquid
 // surface meets the cake (the quickstart scene); flow_every 0 derives the interval.
 // `process` replaces the constant-pressure process.
-v1::Scene cake_scene(int flow_every,
-                     const std::string& process = R"({"mode": "CONSTANT_PRESSURE", "pressure_pa": 1e4,
+v1::Scene cake_scene(int flow_every, const std::string& process =
+                                         R"({"mode": "CONSTANT_PRESSURE", "pressure_pa": 1e4,
                                                       "medium_resistance_per_m": 1e10})") {
   const std::string json = R"({
     "domain": {"lx_m": 6e-5, "ly_m": 6e-5, "liquid_height_m": 4e-4},
     "fluid": {"viscosity_pa_s": 1e-3, "density_kg_m3": 998},
     "particles": {"density_kg_m3": 2500, "diameter_m": 1e-5, "count": 150, "seed": 42},
     "contact": {"stiffness_model": "FORCE_EQUILIBRIUM", "lambda0_rel": 0.01, "restitution": 0.5},
-    "process": )" + process + R"(,
+    "process": )" + process +
+                           R"(,
     "numerics": {"sample_interval_s": 0.002, "flow_update_every": )" +
                            std::to_string(flow_every) + R"(},
     "stop": {"end_time_s": 1.0, "when_surface_meets_cake": true}})";
@@ -89,8 +90,9 @@ TEST(FiltrationSampleTiming, SampledFiltrateIsExactAtConstantRate) {
     // V is a sum of u A dt over ~1e5 steps: rounding only
     const double worst = *std::max_element(err.begin(), err.end());
     EXPECT_LT(worst, 1e-9) << "flow_update_every " << k;
-    testing::record_validation("constant rate: sampled dV/(u A dt), flow every " + std::to_string(k) + " steps",
-                               "docs/physics.md Liquid flow: V = u A t", 1, 1 + worst, 1e-9, false, "-");
+    testing::record_validation(
+        "constant rate: sampled dV/(u A dt), flow every " + std::to_string(k) + " steps",
+        "docs/physics.md Liquid flow: V = u A t", 1, 1 + worst, 1e-9, false, "-");
   }
 }
 
@@ -109,9 +111,9 @@ TEST(FiltrationSampleTiming, SampledFiltrateFollowsTheFlowLaw) {
     const double worst = *std::max_element(err.begin(), err.end());
     EXPECT_LE(over, static_cast<long>(err.size() / 100)) << "flow_update_every " << k;
     EXPECT_LT(worst, 1e-2) << "flow_update_every " << k;
-    testing::record_validation("constant pressure: worst sampled dV/(u A dt), flow every " + std::to_string(k) +
-                                   " steps",
-                               "docs/physics.md Liquid flow", 1, 1 + worst, 1e-2, false, "-");
+    testing::record_validation(
+        "constant pressure: worst sampled dV/(u A dt), flow every " + std::to_string(k) + " steps",
+        "docs/physics.md Liquid flow", 1, 1 + worst, 1e-2, false, "-");
   }
 }
 
@@ -128,11 +130,12 @@ TEST(FiltrationSampleTiming, RuthFitIndependentOfFlowInterval) {
     // the flow interval changes only when u sees the growing cake resistance (a lag of
     // <= 4x 2 % of a diameter of particle travel): 1 % on alpha bounds that truncation
     EXPECT_NEAR(alpha / alpha1, 1.0, 0.01) << "flow_update_every " << k;
-    std::printf("flow every %d steps: alpha %.5g m/kg (every step: %.5g), R^2 %.4f\n", k, alpha, alpha1,
-                r.out.result.ruth_r2());
+    std::printf("flow every %d steps: alpha %.5g m/kg (every step: %.5g), R^2 %.4f\n", k, alpha,
+                alpha1, r.out.result.ruth_r2());
     EXPECT_GT(r.out.result.ruth_r2(), 0.95) << "flow_update_every " << k;
-    testing::record_validation("Ruth alpha, flow every " + std::to_string(k) + " steps vs every step",
-                               "same scene, flow_update_every = 1", alpha1, alpha, 0.01, true, "m/kg");
+    testing::record_validation(
+        "Ruth alpha, flow every " + std::to_string(k) + " steps vs every step",
+        "same scene, flow_update_every = 1", alpha1, alpha, 0.01, true, "m/kg");
   }
 }
 

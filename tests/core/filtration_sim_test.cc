@@ -12,15 +12,15 @@
 
 #include <google/protobuf/util/json_util.h>
 
-#include "core/model/compile.h"
+#include "core/api.h"
 #include "core/filtration/flow.h"
 #include "core/filtration/tortuosity.h"
+#include "core/model/compile.h"
 #include "core/step/force_stage.h"
 #include "core/step/neighbor.h"
-#include "core/api.h"
 #include "core/step/step.h"
-#include "tests/core/validation_record.h"
 #include "tests/core/test_support.h"
+#include "tests/core/validation_record.h"
 
 namespace magfilt {
 namespace {
@@ -45,15 +45,18 @@ std::string empty_scene(const std::string& process, int flow_every) {
   return R"({"domain": {"lx_m": 5e-6, "ly_m": 5e-6, "liquid_height_m": 2e-5},
     "particles": {"density_kg_m3": 1500, "diameter_m": 1e-6, "count": 0},
     "contact": {"stiffness_model": "FORCE_EQUILIBRIUM"},
-    "process": )" + process + R"(,
-    "numerics": {"dt_s": 1e-7, "flow_update_every": )" + std::to_string(flow_every) + R"(, "sample_interval_s": 5e-5},
+    "process": )" +
+         process + R"(,
+    "numerics": {"dt_s": 1e-7, "flow_update_every": )" +
+         std::to_string(flow_every) + R"(, "sample_interval_s": 5e-5},
     "stop": {"end_time_s": 0.01, "when_surface_meets_cake": true}})";
 }
 
 TEST(FiltrationWithoutParticles, DarcyVelocityAndLinearFiltrate) {
   const double dp = 1e5;
-  const v1::Scene sc = parse(empty_scene(R"({"mode": "CONSTANT_PRESSURE", "pressure_pa": )" + num(dp) +
-                                         R"(, "medium_resistance_per_m": 1e10})", 1));
+  const v1::Scene sc = parse(empty_scene(R"({"mode": "CONSTANT_PRESSURE", "pressure_pa": )" +
+                                             num(dp) + R"(, "medium_resistance_per_m": 1e10})",
+                                         1));
   ASSERT_TRUE(validate_scene(sc).empty()) << validate_scene(sc).front().to_string();
   Collect sink;
   const RunOutcome out = run_scene(sc, sink);
@@ -68,7 +71,8 @@ TEST(FiltrationWithoutParticles, DarcyVelocityAndLinearFiltrate) {
     // the same expression evaluated in the core: equal to rounding
     EXPECT_NEAR(x.filtrate_velocity_m_per_s(), u, 1e-15 * u);
     // flow updated every step: V = A u t at every sample
-    worst_v = std::max(worst_v, std::abs(x.filtrate_volume_m3() - area * u * x.t_s()) / (area * u * 1e-7));
+    worst_v = std::max(worst_v,
+                       std::abs(x.filtrate_volume_m3() - area * u * x.t_s()) / (area * u * 1e-7));
     ++checked;
   }
   EXPECT_GT(checked, 20);
@@ -82,17 +86,21 @@ TEST(FiltrationWithoutParticles, DarcyVelocityAndLinearFiltrate) {
   // no cake: the ruth line is flat (a = 0) with intercept eta R_m / (A dp); V exact at
   // every sample, so only rounding of t/V (~1e-12) remains
   EXPECT_NEAR(out.result.medium_resistance_fit_per_m(), kRm, 1e-6 * kRm);
-  testing::record_validation("filtration through the bare medium: end time H0/u", "docs/physics.md §6.1: Darcy, u = dp/(eta R_m)",
-                             t_meet, t_end, 1e-9, true, "s");
-  testing::record_validation("bare medium: R_m from the Ruth intercept", "docs/physics.md §6.3: Ruth b = eta R_m/(A dp)", kRm,
+  testing::record_validation("filtration through the bare medium: end time H0/u",
+                             "docs/physics.md §6.1: Darcy, u = dp/(eta R_m)", t_meet, t_end, 1e-9,
+                             true, "s");
+  testing::record_validation("bare medium: R_m from the Ruth intercept",
+                             "docs/physics.md §6.3: Ruth b = eta R_m/(A dp)", kRm,
                              out.result.medium_resistance_fit_per_m(), 1e-6, true, "1/m");
 }
 
 // flow at its own interval (7 steps): the pressure and the interpolated end stay exact
 TEST(FiltrationWithoutParticles, ConstantRateReportsDarcyPressure) {
   const double u = 0.004;
-  const v1::Scene sc = parse(empty_scene(R"({"mode": "CONSTANT_RATE", "filtrate_velocity_m_per_s": )" +
-                                         num(u) + R"(, "medium_resistance_per_m": 1e10})", 7));
+  const v1::Scene sc =
+      parse(empty_scene(R"({"mode": "CONSTANT_RATE", "filtrate_velocity_m_per_s": )" + num(u) +
+                            R"(, "medium_resistance_per_m": 1e10})",
+                        7));
   Collect sink;
   const RunOutcome out = run_scene(sc, sink);
   ASSERT_EQ(out.status, RunOutcome::Status::kSucceeded) << out.error;
@@ -103,7 +111,8 @@ TEST(FiltrationWithoutParticles, ConstantRateReportsDarcyPressure) {
   EXPECT_NEAR(out.result.metrics().at("surface_meets_cake_time_s"), kH0 / u, 1e-9 * kH0 / u);
   // the constant-rate line dp(V) has intercept eta u R_m
   EXPECT_NEAR(out.result.medium_resistance_fit_per_m(), kRm, 1e-9 * kRm);
-  testing::record_validation("constant rate, bare medium: pressure", "docs/physics.md §6.1: dp = u eta (R_m + R_c)", dp,
+  testing::record_validation("constant rate, bare medium: pressure",
+                             "docs/physics.md §6.1: dp = u eta (R_m + R_c)", dp,
                              sink.s.front().pressure_pa(), 1e-12, true, "Pa");
 }
 
@@ -120,10 +129,12 @@ v1::Scene lattice_scene(int nx, int layers, double d, bool measured_tortuosity) 
       }
   return parse(R"({"domain": {"lx_m": )" + num(nx * d) + R"(, "ly_m": )" + num(nx * d) +
                R"(, "liquid_height_m": )" + num(3 * layers * d) + R"(},
-    "particles": {"density_kg_m3": 1500, "diameter_m": )" + num(d) + R"(, "explicit": [)" + parts + R"(]},
+    "particles": {"density_kg_m3": 1500, "diameter_m": )" +
+               num(d) + R"(, "explicit": [)" + parts + R"(]},
     "contact": {"stiffness_model": "FORCE_EQUILIBRIUM"},
     "process": {"mode": "CONSTANT_PRESSURE", "pressure_pa": 1e5, "medium_resistance_per_m": 1e10,
-                "measured_tortuosity": )" + (measured_tortuosity ? "true" : "false") + R"(},
+                "measured_tortuosity": )" +
+               (measured_tortuosity ? "true" : "false") + R"(},
     "stop": {"end_time_s": 1e-3}})");
 }
 
@@ -154,10 +165,12 @@ TEST(FrozenBedResistance, SimpleCubicLatticeIsKozenyCarman) {
   EXPECT_NEAR(s.flow.u, u, 1e-9 * u);
   EXPECT_NEAR(fluid_velocity(m, s.flow, 0.3 * h).z(), -u / eps, 1e-9 * u);
   EXPECT_NEAR(fluid_velocity(m, s.flow, 1.5 * h).z(), -u, 1e-12 * u);
-  testing::record_validation("frozen SC bed: layered cake resistance", "docs/physics.md §6.2: Kozeny-Carman, R_c = h/K",
-                             rc_ref, s.flow.cake_resistance, 1e-9, true, "1/m");
+  testing::record_validation("frozen SC bed: layered cake resistance",
+                             "docs/physics.md §6.2: Kozeny-Carman, R_c = h/K", rc_ref,
+                             s.flow.cake_resistance, 1e-9, true, "1/m");
   testing::record_validation("frozen SC bed: cake height (automatic surface detection)",
-                             "cake.h: top plane of a flat layer", h, s.flow.cake_height, 1e-9, true, "m");
+                             "cake.h: top plane of a flat layer", h, s.flow.cake_height, 1e-9, true,
+                             "m");
 }
 
 TEST(FrozenBedResistance, MeasuredTortuosityScalesTheKozenyConstant) {
@@ -170,10 +183,12 @@ TEST(FrozenBedResistance, MeasuredTortuosityScalesTheKozenyConstant) {
   rebuild_lists(m, s);
   analysis_stage(m, s);
   EXPECT_NEAR(s.flow.tortuosity_geometric, 1.0, 0.02);  // lattice-step paths: tortuosity.h
-  const double tau_kc = std::sqrt(2.0) * s.flow.tortuosity_geometric / filtration::kRandomBedGeometricTortuosity;
+  const double tau_kc =
+      std::sqrt(2.0) * s.flow.tortuosity_geometric / filtration::kRandomBedGeometricTortuosity;
   EXPECT_NEAR(s.flow.tortuosity_used, tau_kc, 1e-12);
   const double eps = 1 - std::numbers::pi / 6, h = layers * d;
-  const double rc_ref = h * 36 * 2.5 * tau_kc * tau_kc * (1 - eps) * (1 - eps) / (eps * eps * eps * d * d);
+  const double rc_ref =
+      h * 36 * 2.5 * tau_kc * tau_kc * (1 - eps) * (1 - eps) / (eps * eps * eps * d * d);
   EXPECT_NEAR(s.flow.cake_resistance, rc_ref, 1e-9 * rc_ref);
 }
 

@@ -54,7 +54,8 @@ Packing random_packing(double l_rel, double h_rel, double phi, uint64_t seed) {
   Packing p;
   p.lx = p.ly = l_rel * kD;
   p.h = h_rel * kD;
-  const int n = static_cast<int>(std::lround(phi * p.lx * p.ly * p.h / (std::numbers::pi * kD * kD * kD / 6)));
+  const int n = static_cast<int>(
+      std::lround(phi * p.lx * p.ly * p.h / (std::numbers::pi * kD * kD * kD / 6)));
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const double a = kD / 2;
@@ -132,9 +133,10 @@ TEST(FiltrationTortuosity, TortuosityOfSimpleCubicPackingIsOne) {
     EXPECT_EQ(t.nx, 50);
     EXPECT_NEAR(t.hx, kD / 10, 1e-15);
     EXPECT_NEAR(t.tau, 1.0, 1e-6) << nb;  // float distances over 90 voxels: ~1e-7
-    testing::record_validation("tortuosity, SC lattice 5x5x10 between centre planes, " + std::to_string(nb) +
-                                   " neighbours",
-                               "analytic: straight vertical channels, tau = 1", 1.0, t.tau, 1e-6, false, "-");
+    testing::record_validation("tortuosity, SC lattice 5x5x10 between centre planes, " +
+                                   std::to_string(nb) + " neighbours",
+                               "analytic: straight vertical channels, tau = 1", 1.0, t.tau, 1e-6,
+                               false, "-");
     EXPECT_EQ(t.connected_fraction, 1.0);
     // the whole bed from the medium to the top plane (0 .. 10 d): top voxels above a sphere
     // first have to reach a channel, a detour of a fraction of d in a 10 d bed. the
@@ -143,9 +145,10 @@ TEST(FiltrationTortuosity, TortuosityOfSimpleCubicPackingIsOne) {
     ASSERT_TRUE(t.ok());
     EXPECT_GE(t.tau, 1.0);
     EXPECT_LT(t.tau, 1.02) << nb;
-    std::printf("[ sc lattice 5x5x10, %d neighbours ] tau = %.5f, voxel porosity %.4f (exact %.4f), "
-                "paths %d, connected %.3f\n", nb, t.tau, t.voxel_porosity, 1 - std::numbers::pi / 6,
-                t.n_paths, t.connected_fraction);
+    std::printf(
+        "[ sc lattice 5x5x10, %d neighbours ] tau = %.5f, voxel porosity %.4f (exact %.4f), "
+        "paths %d, connected %.3f\n",
+        nb, t.tau, t.voxel_porosity, 1 - std::numbers::pi / 6, t.n_paths, t.connected_fraction);
     // voxeliser check: each sphere (radius 5 voxels, centred on a voxel corner) holds
     // exactly 552 voxel centres (counted; its volume is 523.6 voxels), so the voxel
     // porosity is 1 - 552/1000 exactly. lattice-aligned sampling is biased (+5 % solid);
@@ -153,8 +156,8 @@ TEST(FiltrationTortuosity, TortuosityOfSimpleCubicPackingIsOne) {
     EXPECT_NEAR(t.voxel_porosity, 0.448, 1e-12);
     if (nb == 26)  // the voxeliser does not depend on the neighbour count
       testing::record_validation("voxel porosity of the SC lattice at d/10 voxels",
-                                 "counted: 552 voxel centres per sphere, 1 - 552/1000", 0.448, t.voxel_porosity, 1e-12,
-                                 false, "-");
+                                 "counted: 552 voxel centres per sphere, 1 - 552/1000", 0.448,
+                                 t.voxel_porosity, 1e-12, false, "-");
   }
 }
 
@@ -163,8 +166,9 @@ TEST(FiltrationTortuosity, TortuosityOfRandomPackingInRange) {
   const Packing p = random_packing(8, 12, 0.60, 42);
   const double eps = p.porosity();
   EXPECT_NEAR(eps, 0.40, 0.005);
-  testing::record_validation("random packing 8 d x 8 d x 12 d at phi 0.60: porosity from cap volumes",
-                             "construction: 1 - phi", 0.40, eps, 0.005, false, "-");
+  testing::record_validation(
+      "random packing 8 d x 8 d x 12 d at phi 0.60: porosity from cap volumes",
+      "construction: 1 - phi", 0.40, eps, 0.005, false, "-");
   TortuosityScratch sc;
   double tau26 = 0, tau98 = 0;
   for (int nb : {26, 98}) {
@@ -173,12 +177,14 @@ TEST(FiltrationTortuosity, TortuosityOfRandomPackingInRange) {
     tp.full_volume = true;
     const auto t0 = std::chrono::steady_clock::now();
     const TortuosityResult t = tortuosity(input(p, 0.0, p.h), tp, sc);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     ASSERT_TRUE(t.ok());
-    std::printf("[ random packing eps %.3f, %d neighbours ] tau = %.4f, tau_volume = %.4f, "
-                "%dx%dx%d voxels, voxel porosity %.4f, paths %d of %d, %.0f ms (both means)\n",
-                eps, nb, t.tau, t.tau_volume, t.nx, t.ny, t.nz, t.voxel_porosity, t.n_paths,
-                t.n_top_pore, ms);
+    std::printf(
+        "[ random packing eps %.3f, %d neighbours ] tau = %.4f, tau_volume = %.4f, "
+        "%dx%dx%d voxels, voxel porosity %.4f, paths %d of %d, %.0f ms (both means)\n",
+        eps, nb, t.tau, t.tau_volume, t.nx, t.ny, t.nz, t.voxel_porosity, t.n_paths, t.n_top_pore,
+        ms);
     (nb == 26 ? tau26 : tau98) = t.tau;
     // a random packing has no straight channel: a vertical line of height h meets on
     // average 1.5 phi h/d = 10.8 spheres here, so every path bends. upper bound: the
@@ -193,8 +199,8 @@ TEST(FiltrationTortuosity, TortuosityOfRandomPackingInRange) {
     EXPECT_NEAR(t.voxel_porosity, eps, 0.01);
     if (nb == 26)  // the voxeliser does not depend on the neighbour count
       testing::record_validation("voxel porosity of the random packing at d/10 voxels",
-                                 "analytic: cap-volume porosity of the same spheres", eps, t.voxel_porosity, 0.01,
-                                 false, "-");
+                                 "analytic: cap-volume porosity of the same spheres", eps,
+                                 t.voxel_porosity, 0.01, false, "-");
   }
   // metrication (tortuosity.h): 26 neighbours overestimate off-axis paths by up to 12.8 %,
   // 98 by up to 4.9 %, so 26 reads higher, and by less than the worst-case ratio 1.128
@@ -217,12 +223,15 @@ TEST(FiltrationTortuosity, TortuosityOn100And200CubedVoxels) {
       const TortuosityResult t = tortuosity(input(p, 0.0, p.h), tp, sc);
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       ASSERT_TRUE(t.ok());
-      std::printf("[ %dx%dx%d, %d neighbours ] tau = %.4f in %.3f s\n", t.nx, t.ny, t.nz, nb, t.tau, s);
+      std::printf("[ %dx%dx%d, %d neighbours ] tau = %.4f in %.3f s\n", t.nx, t.ny, t.nz, nb, t.tau,
+                  s);
       // a path is at least the straight height, and the 98-neighbourhood contains every
       // move of the 26-neighbourhood, so its shortest paths are never longer
       EXPECT_GE(t.tau, 1.0);
-      if (nb == 26) tau26 = t.tau;
-      else EXPECT_LE(t.tau, tau26 * (1 + 1e-12));
+      if (nb == 26)
+        tau26 = t.tau;
+      else
+        EXPECT_LE(t.tau, tau26 * (1 + 1e-12));
     }
   }
 }

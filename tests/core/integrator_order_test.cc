@@ -30,7 +30,8 @@ double drag_error(v1::Integrator integ, double dt) {
   p->set_density_kg_m3(kRho), p->set_diameter_m(kD);
   auto* q = p->add_explicit_();
   q->set_x_m(5e-5), q->set_y_m(5e-5), q->set_z_m(5e-4), q->set_vz_m_per_s(1e-4);
-  sc.mutable_contact()->set_stiffness_model(v1::FORCE_EQUILIBRIUM), sc.mutable_contact()->set_f_max_n(1e-9);
+  sc.mutable_contact()->set_stiffness_model(v1::FORCE_EQUILIBRIUM),
+      sc.mutable_contact()->set_f_max_n(1e-9);
   sc.mutable_process()->set_mode(v1::NO_FLOW);
   sc.mutable_numerics()->set_integrator(integ), sc.mutable_numerics()->set_dt_s(dt);
   sc.mutable_stop()->set_end_time_s(1);
@@ -45,25 +46,32 @@ double drag_error(v1::Integrator integ, double dt) {
 }
 
 TEST(IntegratorOrder, DragGravityConvergence) {
-  struct Want { v1::Integrator integ; double order; };
+  struct Want {
+    v1::Integrator integ;
+    double order;
+  };
   // nominal orders: euler 1; verlet 2 (with the drag at the new velocity, integrate.cc;
   // the plain half-step kick would be 1); beeman 3 on this linear problem (measured:
   // its AB2 velocity predictor enters the force with a dt^3 weight); abm3 3 (with the
   // heun start-up step, integrate_multistep.cc)
-  for (const Want w : {Want{v1::EULER, 1}, Want{v1::VELOCITY_VERLET, 2}, Want{v1::BEEMAN, 3}, Want{v1::ABM3, 3}}) {
+  for (const Want w :
+       {Want{v1::EULER, 1}, Want{v1::VELOCITY_VERLET, 2}, Want{v1::BEEMAN, 3}, Want{v1::ABM3, 3}}) {
     const double e1 = drag_error(w.integ, kTau / 20), e2 = drag_error(w.integ, kTau / 40);
     const double order = std::log2(e1 / e2);
     // the observed order on halving approaches the nominal one up to O(dt/tau) = 5%
     // corrections: 0.25 either side
-    EXPECT_NEAR(order, w.order, 0.25) << v1::Integrator_Name(w.integ) << " errors " << e1 << ", " << e2;
-    testing::record_validation(std::string("convergence order, drag + gravity, ") + v1::Integrator_Name(w.integ),
-                               "nominal order of the scheme", w.order, order, 0.25, false, "-");
+    EXPECT_NEAR(order, w.order, 0.25)
+        << v1::Integrator_Name(w.integ) << " errors " << e1 << ", " << e2;
+    testing::record_validation(
+        std::string("convergence order, drag + gravity, ") + v1::Integrator_Name(w.integ),
+        "nominal order of the scheme", w.order, order, 0.25, false, "-");
   }
 }
 
 // relative kinetic energy change of one elastic head-on hertz collision
 double collision_energy_error(v1::Integrator integ, double steps_per_contact) {
-  const double v = 0.01, m = kRho * std::numbers::pi * kD * kD * kD / 6, m_eff = m / 2, r_eff = kD / 4;
+  const double v = 0.01, m = kRho * std::numbers::pi * kD * kD * kD / 6, m_eff = m / 2,
+               r_eff = kD / 4;
   const double e_star = 1e9 / (2 * (1 - 0.09));
   const double t_h = 2.868 * std::pow(m_eff * m_eff / (r_eff * e_star * e_star * 2 * v), 0.2);
   const double dt = t_h / steps_per_contact;
@@ -76,10 +84,12 @@ double collision_energy_error(v1::Integrator integ, double steps_per_contact) {
   p->set_density_kg_m3(kRho), p->set_diameter_m(kD);
   for (int sgn : {-1, 1}) {
     auto* q = p->add_explicit_();
-    q->set_x_m(1e-4 + sgn * (kD + 40 * dt * v) / 2), q->set_y_m(5e-5), q->set_z_m(5e-5), q->set_vx_m_per_s(-sgn * v);
+    q->set_x_m(1e-4 + sgn * (kD + 40 * dt * v) / 2), q->set_y_m(5e-5), q->set_z_m(5e-5),
+        q->set_vx_m_per_s(-sgn * v);
   }
   auto* c = sc.mutable_contact();
-  c->set_stiffness_model(v1::HERTZ_MATERIAL), c->set_youngs_modulus_pa(1e9), c->set_poisson_ratio(0.3), c->set_restitution(1);
+  c->set_stiffness_model(v1::HERTZ_MATERIAL), c->set_youngs_modulus_pa(1e9),
+      c->set_poisson_ratio(0.3), c->set_restitution(1);
   sc.mutable_process()->set_mode(v1::NO_FLOW);
   sc.mutable_numerics()->set_integrator(integ), sc.mutable_numerics()->set_dt_s(dt);
   // euler is unstable for an undamped contact at these steps (integrator_stability_test)
@@ -103,8 +113,9 @@ TEST(IntegratorOrder, ElasticCollisionEnergyErrorShrinksWithDt) {
     // 1e-4 (measured 4e-7 verlet/beeman, 1e-5 abm3) and 0.2 for euler (measured +12%)
     EXPECT_GT(order, 0.8) << v1::Integrator_Name(integ) << " errors " << e1 << ", " << e2;
     EXPECT_LT(e2, integ == v1::EULER ? 0.2 : 1e-4) << v1::Integrator_Name(integ);
-    std::printf("energy error per elastic collision, %s: %.3g (50 steps/contact), %.3g (100), order %.2f\n",
-                v1::Integrator_Name(integ).c_str(), e1, e2, order);
+    std::printf(
+        "energy error per elastic collision, %s: %.3g (50 steps/contact), %.3g (100), order %.2f\n",
+        v1::Integrator_Name(integ).c_str(), e1, e2, order);
   }
 }
 

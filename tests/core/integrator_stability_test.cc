@@ -30,7 +30,8 @@ struct Osc {
     m.mass = m.inv_mass = m.radius = {1.0};
     m.on.drag = drag;
     m.drag_coef = {drag ? 1.0 : 0.0};
-    for (auto* v : {&s.x, &s.v, &s.f, &s.a1, &s.a2, &s.v1, &s.v2, &s.xs, &s.vs}) v->assign(1, Vec3::Zero());
+    for (auto* v : {&s.x, &s.v, &s.f, &s.a1, &s.a2, &s.v1, &s.v2, &s.xs, &s.vs})
+      v->assign(1, Vec3::Zero());
   }
 };
 
@@ -61,7 +62,10 @@ double measured_limit(IntegratorKind kind, double zeta, double lo, double hi) {
   return lo;
 }
 
-struct Row { IntegratorKind kind; double table[4]; };
+struct Row {
+  IntegratorKind kind;
+  double table[4];
+};
 // docs/physics.md §5.2: largest stable omega_0 dt at e = 1, 0.9, 0.5, 0.3
 const Row kNotes[] = {{IntegratorKind::kVelocityVerlet, {2.00, 1.94, 1.62, 1.41}},
                       {IntegratorKind::kBeeman, {2.00, 1.79, 1.03, 0.73}},
@@ -76,12 +80,15 @@ TEST(IntegratorStability, DampedSpringLimitsMatchTheTable) {
       const double lo = r.kind == IntegratorKind::kAbm3 ? 0.6 : 0.3;
       const double sim = measured_limit(r.kind, z, lo, 2.5);
       const double spec = stable_omega_dt(r.kind, kE[k]);
-      const std::string what = std::string(integrator_name(r.kind)) + ", e = " + std::to_string(kE[k]).substr(0, 3);
+      const std::string what =
+          std::string(integrator_name(r.kind)) + ", e = " + std::to_string(kE[k]).substr(0, 3);
       // 10% against the table of docs/physics.md §5.2; the 400-radian run fixes the onset of growth
       // to ~1% (a growth of 1e-3/rad, the analysis' tolerance, is e^0.4 over the run)
       EXPECT_NEAR(sim, r.table[k], 0.10 * r.table[k]) << what;
       EXPECT_NEAR(spec, sim, 0.03 * sim) << what;
-      testing::record_validation("stable omega_0 dt, " + what, "docs/physics.md §5.2: integration table", r.table[k], sim, 0.10, true, "-");
+      testing::record_validation("stable omega_0 dt, " + what,
+                                 "docs/physics.md §5.2: integration table", r.table[k], sim, 0.10,
+                                 true, "-");
     }
 }
 
@@ -116,7 +123,8 @@ bool relaxes_monotonically(IntegratorKind kind, double z) {
 }
 
 TEST(IntegratorStability, DragRelaxationLimit) {
-  for (auto kind : {IntegratorKind::kVelocityVerlet, IntegratorKind::kBeeman, IntegratorKind::kAbm3, IntegratorKind::kEuler}) {
+  for (auto kind : {IntegratorKind::kVelocityVerlet, IntegratorKind::kBeeman, IntegratorKind::kAbm3,
+                    IntegratorKind::kEuler}) {
     const double z = stable_relaxation_dt(kind);
     // the reported limit is where the dominant root of the one-step map leaves [0, 1]:
     // 5% below the response is monotone, 5% above it overshoots (sign flip) or grows

@@ -10,8 +10,8 @@
 #include <google/protobuf/util/json_util.h>
 
 #include "core/api.h"
-#include "tests/core/validation_record.h"
 #include "tests/core/test_support.h"
+#include "tests/core/validation_record.h"
 
 namespace magfilt {
 namespace {
@@ -22,10 +22,12 @@ using magfilt::testing::Quiet;
 
 // scenes/chain-formation.json with the field direction as given (40 beads, 4% solids)
 v1::Scene chain_scene(const std::string& dir) {
-  const std::string json = R"({"domain": {"lx_m": 4e-5, "ly_m": 4e-5, "liquid_height_m": 4e-5, "gravity_off": true},
+  const std::string json =
+      R"({"domain": {"lx_m": 4e-5, "ly_m": 4e-5, "liquid_height_m": 4e-5, "gravity_off": true},
     "particles": {"density_kg_m3": 1500, "diameter_m": 5e-6, "count": 40, "seed": 7},
     "contact": {"stiffness_model": "FORCE_EQUILIBRIUM", "restitution": 0.5},
-    "magnetic": {"b_t": 0.1, )" + dir + R"(, "law": "LANGEVIN", "mass_susceptibility_m3_per_kg": 1e-4,
+    "magnetic": {"b_t": 0.1, )" +
+      dir + R"(, "law": "LANGEVIN", "mass_susceptibility_m3_per_kg": 1e-4,
                  "saturation_a_m2_per_kg": 20},
     "process": {"mode": "NO_FLOW"}, "stop": {"end_time_s": 0.02}})";
   v1::Scene sc;
@@ -33,7 +35,10 @@ v1::Scene chain_scene(const std::string& dir) {
   return sc;
 }
 
-struct Order { int contacts = 0; double mean_cos = 0, aligned = 0; };
+struct Order {
+  int contacts = 0;
+  double mean_cos = 0, aligned = 0;
+};
 
 // contact bonds (centre distance < 1.02 d, minimum image in x, y): mean |cos theta| to
 // the axis and the fraction within 30 deg of it
@@ -51,7 +56,10 @@ Order bond_order(const RunOutcome& out, int axis) {
       o.mean_cos += c;
       o.aligned += c > std::cos(std::numbers::pi / 6) ? 1 : 0;
     }
-  if (o.contacts) { o.mean_cos /= o.contacts; o.aligned /= o.contacts; }
+  if (o.contacts) {
+    o.mean_cos /= o.contacts;
+    o.aligned /= o.contacts;
+  }
   return o;
 }
 
@@ -69,7 +77,8 @@ TEST(MagneticChainFormation, LooseGroupChainsAlongTheField) {
   // and across the field the same bonds are far below the isotropic 1/2
   EXPECT_LT(bond_order(out, 0).mean_cos, 0.3);
   testing::record_validation("chain order <|cos theta|> of contact bonds to the field",
-                             "isotropic 0.5; chains along the field -> 1", 1.0, o.mean_cos, 0.1, false, "-");
+                             "isotropic 0.5; chains along the field -> 1", 1.0, o.mean_cos, 0.1,
+                             false, "-");
   testing::record_validation("fraction of contact bonds within 30 deg of the field",
                              "isotropic 0.134; chains -> 1", 1.0, o.aligned, 0.2, false, "-");
 }

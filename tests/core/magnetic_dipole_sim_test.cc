@@ -10,12 +10,12 @@
 
 #include <google/protobuf/util/json_util.h>
 
-#include "core/model/compile.h"
-#include "core/laws/constants.h"
 #include "core/api.h"
+#include "core/laws/constants.h"
+#include "core/model/compile.h"
 #include "core/step/step.h"
-#include "tests/core/validation_record.h"
 #include "tests/core/test_support.h"
+#include "tests/core/validation_record.h"
 
 namespace magfilt {
 namespace {
@@ -33,11 +33,15 @@ using magfilt::testing::Quiet;
 v1::Scene pair_scene(const std::string& particles, double end_time,
                      const std::string& magnetic = R"("b_t": 0.1, "law": "LANGEVIN",
                         "mass_susceptibility_m3_per_kg": 1e-4, "saturation_a_m2_per_kg": 20)") {
-  const std::string json = R"({"domain": {"lx_m": 5e-5, "ly_m": 5e-5, "liquid_height_m": 6e-5, "gravity_off": true},
-    "particles": {"density_kg_m3": 1500, "diameter_m": 5e-6, "explicit": [)" + particles + R"(]},
+  const std::string json =
+      R"({"domain": {"lx_m": 5e-5, "ly_m": 5e-5, "liquid_height_m": 6e-5, "gravity_off": true},
+    "particles": {"density_kg_m3": 1500, "diameter_m": 5e-6, "explicit": [)" +
+      particles + R"(]},
     "contact": {"stiffness_model": "FORCE_EQUILIBRIUM", "restitution": 0.5},
-    "magnetic": {)" + magnetic + R"(}, "process": {"mode": "NO_FLOW"},
-    "stop": {"end_time_s": )" + num(end_time) + "}}";
+    "magnetic": {)" +
+      magnetic + R"(}, "process": {"mode": "NO_FLOW"},
+    "stop": {"end_time_s": )" +
+      num(end_time) + "}}";
   v1::Scene sc;
   EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(json, &sc).ok()) << json;
   return sc;
@@ -55,10 +59,19 @@ double moment(double b) {
 
 TEST(MagneticDipolePair, InitialAccelerationHeadToTailAndSideBySide) {
   const double r = 1.6 * kD, m = moment(0.1);
-  // head-to-tail attracts with 6 mu_0 m^2/(4 pi r^4), side-by-side repels with 3 (docs/physics.md §3.4)
-  struct Case { const char* name; std::string p; double coef; int axis; };
-  for (const Case& c : {Case{"head-to-tail", at(2.5e-5, 2.5e-5, 2.5e-5) + "," + at(2.5e-5, 2.5e-5, 2.5e-5 + r), -6, 2},
-                        Case{"side-by-side", at(2.5e-5, 2.5e-5, 2.5e-5) + "," + at(2.5e-5 + r, 2.5e-5, 2.5e-5), 3, 0}}) {
+  // head-to-tail attracts with 6 mu_0 m^2/(4 pi r^4), side-by-side repels with 3 (docs/physics.md
+  // §3.4)
+  struct Case {
+    const char* name;
+    std::string p;
+    double coef;
+    int axis;
+  };
+  for (const Case& c :
+       {Case{"head-to-tail", at(2.5e-5, 2.5e-5, 2.5e-5) + "," + at(2.5e-5, 2.5e-5, 2.5e-5 + r), -6,
+             2},
+        Case{"side-by-side", at(2.5e-5, 2.5e-5, 2.5e-5) + "," + at(2.5e-5 + r, 2.5e-5, 2.5e-5), 3,
+             0}}) {
     const Model mod = compile(pair_scene(c.p, 1e-4));
     State s = make_state(mod);
     initialize(mod, s);
@@ -70,7 +83,8 @@ TEST(MagneticDipolePair, InitialAccelerationHeadToTailAndSideBySide) {
     EXPECT_NEAR(s.f[0].norm(), std::abs(s.f[0][c.axis]), 1e-12 * s.f[0].norm()) << c.name;
     EXPECT_NEAR(s.f[0][c.axis], -s.f[1][c.axis], 1e-12 * s.f[0].norm()) << c.name;
     testing::record_validation(std::string("dipole pair initial acceleration, ") + c.name,
-                               "docs/physics.md §3.4: 6 (3) mu_0 m^2/(4 pi r^4)/m", ref, a, 1e-2, true, "m/s^2");
+                               "docs/physics.md §3.4: 6 (3) mu_0 m^2/(4 pi r^4)/m", ref, a, 1e-2,
+                               true, "m/s^2");
     EXPECT_NEAR(a, ref, 1e-2 * std::abs(ref)) << c.name;  // the 1% asked of the term
   }
 }
@@ -80,7 +94,8 @@ TEST(MagneticDipolePair, HeadToTailApproachTimeMatchesStokesBalance) {
   // at F/(3 pi eta d), so dr/dt = -2 F/c, F = 6 k m^2/r^4: t = c (r0^5 - d^5)/(60 k m^2)
   const double r0 = 1.8 * kD, m = moment(0.1), c = 3 * phys::pi * kEta * kD;
   const double t_ref = c * (std::pow(r0, 5) - std::pow(kD, 5)) / (60 * kMu4pi * m * m);
-  const Model mod = compile(pair_scene(at(2.5e-5, 2.5e-5, 2e-5) + "," + at(2.5e-5, 2.5e-5, 2e-5 + r0), 2 * t_ref));
+  const Model mod = compile(
+      pair_scene(at(2.5e-5, 2.5e-5, 2e-5) + "," + at(2.5e-5, 2.5e-5, 2e-5 + r0), 2 * t_ref));
   State s = make_state(mod);
   initialize(mod, s);
   double t_touch = 0;
@@ -88,19 +103,24 @@ TEST(MagneticDipolePair, HeadToTailApproachTimeMatchesStokesBalance) {
     const double r_prev = (s.x[1] - s.x[0]).norm(), t_prev = s.t;
     step(mod, s);
     const double r = (s.x[1] - s.x[0]).norm();
-    if (r <= kD) { t_touch = t_prev + (s.t - t_prev) * (r_prev - kD) / (r_prev - r); break; }
+    if (r <= kD) {
+      t_touch = t_prev + (s.t - t_prev) * (r_prev - kD) / (r_prev - r);
+      break;
+    }
   }
   // inertia delays the beads by ~tau_p (0.2% of t_ref) and the step adds O(dt/t) = 0.02%:
   // 1% tolerance
   EXPECT_NEAR(t_touch, t_ref, 1e-2 * t_ref);
-  testing::record_validation("dipole pair head-to-tail: time to touch", "docs/physics.md §3.4: Stokes balance with 6 mu_0 m^2/(4 pi r^4)",
+  testing::record_validation("dipole pair head-to-tail: time to touch",
+                             "docs/physics.md §3.4: Stokes balance with 6 mu_0 m^2/(4 pi r^4)",
                              t_ref, t_touch, 1e-2, true, "s");
 }
 
 TEST(MagneticDipolePair, SideBySideSeparationMatchesStokesBalance) {
   // across the field they repel: r^5 = r0^5 + 30 k m^2 t/c (overdamped, F = 3 k m^2/r^4)
   const double r0 = 1.2 * kD, m = moment(0.1), c = 3 * phys::pi * kEta * kD, t_end = 2e-3;
-  const Model mod = compile(pair_scene(at(2e-5, 2.5e-5, 3e-5) + "," + at(2e-5 + r0, 2.5e-5, 3e-5), t_end));
+  const Model mod =
+      compile(pair_scene(at(2e-5, 2.5e-5, 3e-5) + "," + at(2e-5 + r0, 2.5e-5, 3e-5), t_end));
   State s = make_state(mod);
   initialize(mod, s);
   while (s.t < t_end - 0.5 * mod.dt) step(mod, s);
@@ -109,13 +129,15 @@ TEST(MagneticDipolePair, SideBySideSeparationMatchesStokesBalance) {
   EXPECT_GT(r, 1.3 * r0);  // they did repel
   // separation within 1% (inertia lag ~tau_p/t = 1e-3, periodic images at 10 d ~1e-4)
   EXPECT_NEAR(r, r_ref, 1e-2 * (r_ref - r0));
-  testing::record_validation("dipole pair side-by-side: separation after 2 ms", "docs/physics.md §3.4: Stokes balance with 3 mu_0 m^2/(4 pi r^4)",
+  testing::record_validation("dipole pair side-by-side: separation after 2 ms",
+                             "docs/physics.md §3.4: Stokes balance with 3 mu_0 m^2/(4 pi r^4)",
                              r_ref - r0, r - r0, 1e-2, true, "m");
 }
 
 TEST(MagneticDipolePair, RunReleasedAlongFieldTouchesAndRests) {
   Quiet q;
-  const RunOutcome out = run_scene(pair_scene(at(2.5e-5, 2.5e-5, 2.5e-5) + "," + at(2.5e-5, 2.5e-5, 3.5e-5), 3e-3), q);
+  const RunOutcome out =
+      run_scene(pair_scene(at(2.5e-5, 2.5e-5, 2.5e-5) + "," + at(2.5e-5, 2.5e-5, 3.5e-5), 3e-3), q);
   ASSERT_EQ(out.status, RunOutcome::Status::kSucceeded) << out.error;
   ASSERT_EQ(out.particles.size(), 2u);
   const auto& a = out.particles[0];
@@ -125,7 +147,7 @@ TEST(MagneticDipolePair, RunReleasedAlongFieldTouchesAndRests) {
   EXPECT_LT(r, kD);
   EXPECT_GT(r, 0.95 * kD);
   EXPECT_LT(std::abs(b.vz_m_per_s()), 1e-6);  // at rest (approach speed was ~1e-2 m/s)
-  EXPECT_NEAR(b.x_m(), a.x_m(), 1e-12);          // stayed on the field line
+  EXPECT_NEAR(b.x_m(), a.x_m(), 1e-12);       // stayed on the field line
 }
 
 TEST(MagneticExternalForce, SingleBeadDriftsAtStokesVelocity) {
@@ -142,8 +164,8 @@ TEST(MagneticExternalForce, SingleBeadDriftsAtStokesVelocity) {
   EXPECT_NEAR(out.particles[0].vz_m_per_s(), v_ref, 1e-2 * v_ref);
   EXPECT_NEAR(out.particles[0].vx_m_per_s(), 0, 1e-12);
   testing::record_validation("external magnetic force: drift velocity in a gradient",
-                             "paper eq. 4 + Stokes: m grad|B|/(3 pi eta d)", v_ref, out.particles[0].vz_m_per_s(), 1e-2,
-                             true, "m/s");
+                             "paper eq. 4 + Stokes: m grad|B|/(3 pi eta d)", v_ref,
+                             out.particles[0].vz_m_per_s(), 1e-2, true, "m/s");
 }
 
 TEST(MutualDipole, PairInContactGainsTheAnalyticMomentInARun) {
@@ -151,7 +173,8 @@ TEST(MutualDipole, PairInContactGainsTheAnalyticMomentInARun) {
   // H0 + 2 m/(4 pi r^3), so m = chi_v V H0/(1 - 2 chi_v V/(4 pi r^3)) (docs/physics.md §3.5)
   const std::string mag = R"("b_t": 0.02, "law": "LINEAR", "mass_susceptibility_m3_per_kg": 1e-3,
                              "moment_model": "MUTUAL")";
-  const v1::Scene sc = pair_scene(at(2.5e-5, 2.5e-5, 2.5e-5) + "," + at(2.5e-5, 2.5e-5, 2.5e-5 + 1.001 * kD), 2e-4, mag);
+  const v1::Scene sc = pair_scene(
+      at(2.5e-5, 2.5e-5, 2.5e-5) + "," + at(2.5e-5, 2.5e-5, 2.5e-5 + 1.001 * kD), 2e-4, mag);
   Quiet q;
   const RunOutcome out = run_scene(sc, q);
   ASSERT_EQ(out.status, RunOutcome::Status::kSucceeded) << out.error;
@@ -170,8 +193,8 @@ TEST(MutualDipole, PairInContactGainsTheAnalyticMomentInARun) {
   EXPECT_GE(mx.at("mutual_iterations"), 1.0);
   EXPECT_LT(mx.at("mutual_residual"), 1e-6);
   testing::record_validation("mutual dipoles: moment gain of a touching pair in a run",
-                             "docs/physics.md §3.5: m = chi V H0/(1 - 2 chi V/(4 pi r^3))", gain, mx.at("mutual_moment_gain_max"), 1e-5,
-                             true, "-");
+                             "docs/physics.md §3.5: m = chi V H0/(1 - 2 chi V/(4 pi r^3))", gain,
+                             mx.at("mutual_moment_gain_max"), 1e-5, true, "-");
 }
 
 TEST(MutualDipole, ChainMomentsGrowTowardsTheMiddle) {

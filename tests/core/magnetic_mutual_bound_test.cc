@@ -29,7 +29,7 @@ const double kMass = kRho * phys::pi * kD * kD * kD / 6;
 
 // moments of a straight chain of n beads along z at spacing `gap_d` diameters, every pair
 // coupled (no cut-off), solved by the model's own fixed-point solver
-std::vector<Eigen::Vector3d> chain_moments(const forces::MagnetizationLaw& law, double h0, int n,
+std::vector<Eigen::Vector3d> chain_moments(const laws::MagnetizationLaw& law, double h0, int n,
                                            double gap_d) {
   std::vector<Eigen::Vector3d> x(n), m(n), h(n);
   std::vector<double> mass(n, kMass);
@@ -41,12 +41,12 @@ std::vector<Eigen::Vector3d> chain_moments(const forces::MagnetizationLaw& law, 
       if (k != i) j.push_back(k);
   }
   offset[n] = static_cast<int>(j.size());
-  forces::NeighborCsr csr{offset, j, {}, {}, 0, 0};
-  forces::MutualOptions opt;
+  laws::NeighborCsr csr{offset, j, {}, {}, 0, 0};
+  laws::MutualOptions opt;
   opt.tol = 1e-13;
   opt.max_iterations = 5000;
   const auto res =
-      forces::solve_mutual_moments(x, mass, Eigen::Vector3d(0, 0, h0), law, csr, opt, m, h);
+      laws::solve_mutual_moments(x, mass, Eigen::Vector3d(0, 0, h0), law, csr, opt, m, h);
   EXPECT_TRUE(res.converged);
   return m;
 }
@@ -54,13 +54,13 @@ std::vector<Eigen::Vector3d> chain_moments(const forces::MagnetizationLaw& law, 
 TEST(MutualMomentBound, LinearChainBoundIsTheInfiniteChainClosedForm) {
   // linear law, chi_v = rho_s chi_m = 1.5: the middle of an infinite chain carries
   // M(H0)/(1 - chi_v zeta(3)/6); zeta(3) summed here independently
-  forces::MagnetizationLaw law;
+  laws::MagnetizationLaw law;
   law.chi_m = 1e-3;
   const double h0 = 0.02 / phys::mu_0;
   double zeta3 = 0;
   for (int k = 1; k < 200000; ++k) zeta3 += 1.0 / (double(k) * k * k);
   const double expected = law.chi_m * h0 / (1 - kRho * law.chi_m * zeta3 / 6);
-  EXPECT_NEAR(forces::mutual_moment_bound(law, h0, kMass, kD), expected, 1e-9 * expected);
+  EXPECT_NEAR(laws::mutual_moment_bound(law, h0, kMass, kD), expected, 1e-9 * expected);
   // a 201-bead touching chain: its middle bead is below the bound and within 0.1 % of it
   // (the missing far neighbours add sum_{k > 100} 1/k^3 ~ 5e-5 of zeta(3) to the field)
   const auto m = chain_moments(law, h0, 201, 1.0);
@@ -72,15 +72,15 @@ TEST(MutualMomentBound, LinearChainBoundIsTheInfiniteChainClosedForm) {
 }
 
 TEST(MutualMomentBound, SaturatingLawBoundHoldsAndStaysBelowSaturation) {
-  forces::MagnetizationLaw law;
-  law.kind = forces::MagnetizationLaw::Kind::kLangevin;
+  laws::MagnetizationLaw law;
+  law.kind = laws::MagnetizationLaw::Kind::kLangevin;
   law.chi_m = 1e-3;
   law.m_s = 20;
   for (double b : {0.005, 0.02, 0.1, 1.0}) {
     const double h0 = b / phys::mu_0;
-    const double bound = forces::mutual_moment_bound(law, h0, kMass, kD);
+    const double bound = laws::mutual_moment_bound(law, h0, kMass, kD);
     EXPECT_LE(bound, law.m_s);
-    EXPECT_GE(bound, forces::specific_magnetization(law, h0));
+    EXPECT_GE(bound, laws::specific_magnetization(law, h0));
     const auto m = chain_moments(law, h0, 101, 1.0);
     for (const auto& mi : m) EXPECT_LE(mi.norm() / kMass, bound * (1 + 1e-9)) << "B = " << b;
     // the long chain's middle reaches the bound to 0.5 % (it is the bound's own geometry)
@@ -124,7 +124,7 @@ TEST(MutualMomentBound, CutoffHoldsForTheMomentsOfAMutualChain) {
     ASSERT_GT(m_max / m.moment[0], 1.1) << law;
     // the promise: beyond the cut-off the largest pair force (head-to-tail, the two
     // largest moments present) is at most force_tolerance x f_ref
-    const double f_at_cutoff = forces::head_to_tail_force(m_max, m_max, m.dipole_cutoff);
+    const double f_at_cutoff = laws::head_to_tail_force(m_max, m_max, m.dipole_cutoff);
     EXPECT_LE(f_at_cutoff / m.f_ref, m.force_tolerance * (1 + 1e-12)) << law;
     EXPECT_LE(s.mutual.max_specific, m.mag.specific_m_bound * (1 + 1e-9)) << law;
   }

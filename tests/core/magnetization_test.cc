@@ -14,7 +14,7 @@
 #include "core/laws/magnetization.h"
 #include "tests/core/validation_record.h"
 
-namespace magfilt::forces {
+namespace magfilt::laws {
 namespace {
 
 using Eigen::Vector3d;
@@ -32,9 +32,10 @@ TEST(Magnetization, MagnetizationLawsInitialSlopeAndSaturation) {
     // at chi H/M_s = 1e-7 the curvature terms are O(1e-7) relative: slope to 1e-6
     const double h = 1e-7 * ms / chi;
     EXPECT_NEAR(specific_magnetization(law, h) / h, chi, 1e-6 * chi);
-    testing::record_validation(std::string("initial susceptibility dM/dH at chi H/M_s = 1e-7, ") + law_name(k),
-                               "analytic: initial slope dM/dH = chi_m", chi, specific_magnetization(law, h) / h,
-                               1e-6, true, "m^3/kg");
+    testing::record_validation(
+        std::string("initial susceptibility dM/dH at chi H/M_s = 1e-7, ") + law_name(k),
+        "analytic: initial slope dM/dH = chi_m", chi, specific_magnetization(law, h) / h, 1e-6,
+        true, "m^3/kg");
     EXPECT_EQ(specific_magnetization(law, 0.0), 0.0);
     EXPECT_EQ(specific_magnetization(law, -h), -specific_magnetization(law, h));  // odd
     // monotone increasing, never above the linear law
@@ -50,20 +51,24 @@ TEST(Magnetization, MagnetizationLawsInitialSlopeAndSaturation) {
   // froehlich-kennelly M_s/(1 + M_s/(chi H)). both exact forms: 1e-14.
   const double h_big = 1e6 * ms / chi;
   const double x = 3 * chi * h_big / ms;
-  EXPECT_NEAR(specific_magnetization({Kind::kLangevin, chi, ms}, h_big), ms * (1 - 1 / x), 1e-14 * ms);
-  EXPECT_NEAR(specific_magnetization({Kind::kFroehlichKennelly, chi, ms}, h_big), ms / (1 + 1e-6), 1e-14 * ms);
-  testing::record_validation("Langevin saturation at chi H/M_s = 1e6", "analytic: M_s (1 - 1/x), x = 3 chi H/M_s",
-                             ms * (1 - 1 / x), specific_magnetization({Kind::kLangevin, chi, ms}, h_big), 1e-14 * ms,
+  EXPECT_NEAR(specific_magnetization({Kind::kLangevin, chi, ms}, h_big), ms * (1 - 1 / x),
+              1e-14 * ms);
+  EXPECT_NEAR(specific_magnetization({Kind::kFroehlichKennelly, chi, ms}, h_big), ms / (1 + 1e-6),
+              1e-14 * ms);
+  testing::record_validation("Langevin saturation at chi H/M_s = 1e6",
+                             "analytic: M_s (1 - 1/x), x = 3 chi H/M_s", ms * (1 - 1 / x),
+                             specific_magnetization({Kind::kLangevin, chi, ms}, h_big), 1e-14 * ms,
                              false, "A m^2/kg");
-  testing::record_validation("Froehlich-Kennelly saturation at chi H/M_s = 1e6", "analytic: M_s/(1 + M_s/(chi H))",
-                             ms / (1 + 1e-6), specific_magnetization({Kind::kFroehlichKennelly, chi, ms}, h_big),
+  testing::record_validation("Froehlich-Kennelly saturation at chi H/M_s = 1e6",
+                             "analytic: M_s/(1 + M_s/(chi H))", ms / (1 + 1e-6),
+                             specific_magnetization({Kind::kFroehlichKennelly, chi, ms}, h_big),
                              1e-14 * ms, false, "A m^2/kg");
   // the linear law does not saturate
   EXPECT_DOUBLE_EQ(specific_magnetization({Kind::kLinear, chi, ms}, h_big), chi * h_big);
   // L(1) = coth 1 - 1 = 0.3130352854993313 (closed form at x = 1 loses ~3 eps)
   EXPECT_NEAR(langevin(1.0), 0.31303528549933130, 1e-15);
-  testing::record_validation("Langevin function L(1)", "analytic: coth 1 - 1", 0.31303528549933130, langevin(1.0),
-                             1e-15, false, "-");
+  testing::record_validation("Langevin function L(1)", "analytic: coth 1 - 1", 0.31303528549933130,
+                             langevin(1.0), 1e-15, false, "-");
   // m = rho_s V M
   EXPECT_DOUBLE_EQ(moment_magnitude({Kind::kLinear, chi, ms}, 2e-14, 1e3), 2e-14 * chi * 1e3);
 }
@@ -80,7 +85,8 @@ TEST(Magnetization, LangevinSmallArgumentSeriesIsContinuous) {
     if (step == 0 || step == 45 || step == 90) {  // x = 0.01, 0.21 (series), 4.4 (closed form)
       char name[64];
       std::snprintf(name, sizeof name, "Langevin function L(x), x = %.3g", x);
-      testing::record_validation(name, "analytic: coth x - 1/x in long double", ref, langevin(x), 1e-14, true, "-");
+      testing::record_validation(name, "analytic: coth x - 1/x in long double", ref, langevin(x),
+                                 1e-14, true, "-");
     }
     EXPECT_EQ(langevin(-x), -langevin(x));
   }
@@ -118,19 +124,20 @@ TEST(Magnetization, MutualDipolePairAlongFieldEnhancesMoments) {
   MutualOptions opt;
   opt.tol = 1e-14;
   opt.max_iterations = 100;
-  const MutualResult res = solve_mutual_moments(x, mass, Vector3d(0, 0, h0), {Kind::kLinear, kChi, 0},
-                                                pairs.csr(), opt, m, hs);
+  const MutualResult res = solve_mutual_moments(x, mass, Vector3d(0, 0, h0),
+                                                {Kind::kLinear, kChi, 0}, pairs.csr(), opt, m, hs);
   ASSERT_TRUE(res.converged);
-  // docs/physics.md §3.5: m = a (H0 + 2 m/(4 pi r^3))  =>  m = a H0/(1 - 2a/(4 pi r^3)); coupling 1/8 here.
-  // jacobi error after a last change < 1e-14 is < 1e-14 * (1/8)/(7/8); 1e-9 is required.
+  // docs/physics.md §3.5: m = a (H0 + 2 m/(4 pi r^3))  =>  m = a H0/(1 - 2a/(4 pi r^3)); coupling
+  // 1/8 here. jacobi error after a last change < 1e-14 is < 1e-14 * (1/8)/(7/8); 1e-9 is required.
   const double exact = a * h0 / (1 - 2 * a / (4 * pi * r * r * r));
   for (int i = 0; i < 2; ++i) {
     EXPECT_NEAR(m[i].z(), exact, 1e-9 * exact);
     EXPECT_EQ(m[i].x(), 0.0);
     EXPECT_EQ(m[i].y(), 0.0);
   }
-  testing::record_validation("mutual dipoles, touching pair along the field (1 um, chi_m 1e-3, H0 1e4 A/m)",
-                             "docs/physics.md §3.5: m = a H0/(1 - 2a/(4 pi r^3))", exact, m[0].z(), 1e-9, true, "A m^2");
+  testing::record_validation(
+      "mutual dipoles, touching pair along the field (1 um, chi_m 1e-3, H0 1e4 A/m)",
+      "docs/physics.md §3.5: m = a H0/(1 - 2a/(4 pi r^3))", exact, m[0].z(), 1e-9, true, "A m^2");
   EXPECT_GT(m[0].z(), 1.1 * a * h0);  // enhanced by 1/(1 - 1/8) = 8/7
 }
 
@@ -143,13 +150,15 @@ TEST(Magnetization, MutualDipolePairAcrossFieldReducesMoments) {
   opt.tol = 1e-14;
   opt.max_iterations = 100;
   ASSERT_TRUE(solve_mutual_moments(x, mass, Vector3d(0, 0, h0), {Kind::kLinear, kChi, 0},
-                                   pairs.csr(), opt, m, hs).converged);
+                                   pairs.csr(), opt, m, hs)
+                  .converged);
   // side by side the neighbour field is -m/(4 pi r^3): m = a H0/(1 + a/(4 pi r^3))
   const double exact = a * h0 / (1 + a / (4 * pi * r * r * r));
   EXPECT_NEAR(m[0].z(), exact, 1e-9 * exact);
   EXPECT_NEAR(m[1].z(), exact, 1e-9 * exact);
-  testing::record_validation("mutual dipoles, touching pair across the field (1 um, chi_m 1e-3, H0 1e4 A/m)",
-                             "docs/physics.md §3.5: m = a H0/(1 + a/(4 pi r^3))", exact, m[0].z(), 1e-9, true, "A m^2");
+  testing::record_validation(
+      "mutual dipoles, touching pair across the field (1 um, chi_m 1e-3, H0 1e4 A/m)",
+      "docs/physics.md §3.5: m = a H0/(1 + a/(4 pi r^3))", exact, m[0].z(), 1e-9, true, "A m^2");
 }
 
 TEST(Magnetization, MutualDipolePeriodicShiftConvention) {
@@ -163,21 +172,23 @@ TEST(Magnetization, MutualDipolePeriodicShiftConvention) {
     std::vector<double> mass{kMass, kMass};
     std::vector<int> offset{0, 2, 4}, j{1, 1, 0, 0};
     std::vector<std::int8_t> s0{0, -1, 0, 1}, zero(4, 0);
-    const NeighborCsr csr = axis == 0 ? NeighborCsr{offset, j, s0, zero, L, L}
-                                      : NeighborCsr{offset, j, zero, s0, L, L};
+    const NeighborCsr csr =
+        axis == 0 ? NeighborCsr{offset, j, s0, zero, L, L} : NeighborCsr{offset, j, zero, s0, L, L};
     Vector3d h = Vector3d::Zero();
     h[axis] = h0;
     MutualOptions opt;
     opt.tol = 1e-14;
-    ASSERT_TRUE(solve_mutual_moments(x, mass, h, {Kind::kLinear, kChi, 0}, csr, opt, m, hs).converged);
+    ASSERT_TRUE(
+        solve_mutual_moments(x, mass, h, {Kind::kLinear, kChi, 0}, csr, opt, m, hs).converged);
     const double c = 2 * a / (4 * pi) * (1 / std::pow(0.2 * L, 3) + 1 / std::pow(0.8 * L, 3));
     const double exact = a * h0 / (1 - c);
     EXPECT_NEAR(m[0][axis], exact, 1e-9 * exact) << "axis " << axis;
     EXPECT_NEAR(m[1][axis], exact, 1e-9 * exact) << "axis " << axis;
-    testing::record_validation(std::string("mutual dipoles, periodic pair 0.2 L + 0.8 L images along ") +
-                                   (axis == 0 ? "x" : "y"),
-                               "docs/physics.md §3.5: m = a H0/(1 - c), c = 2a/(4 pi) (1/(0.2L)^3 + 1/(0.8L)^3)", exact, m[0][axis],
-                               1e-9, true, "A m^2");
+    testing::record_validation(
+        std::string("mutual dipoles, periodic pair 0.2 L + 0.8 L images along ") +
+            (axis == 0 ? "x" : "y"),
+        "docs/physics.md §3.5: m = a H0/(1 - c), c = 2a/(4 pi) (1/(0.2L)^3 + 1/(0.8L)^3)", exact,
+        m[0][axis], 1e-9, true, "A m^2");
   }
 }
 
@@ -245,7 +256,8 @@ TEST(Magnetization, MutualDipoleLinearMatchesDenseSolve) {
       const Vector3d d = c.x[i] - c.x[k];
       const double r = d.norm();
       const Vector3d u = d / r;
-      const Eigen::Matrix3d t = (3 * u * u.transpose() - Eigen::Matrix3d::Identity()) / (4 * pi * r * r * r);
+      const Eigen::Matrix3d t =
+          (3 * u * u.transpose() - Eigen::Matrix3d::Identity()) / (4 * pi * r * r * r);
       sys.block<3, 3>(3 * i, 3 * k) -= ai * t;
     }
   }
@@ -255,15 +267,18 @@ TEST(Magnetization, MutualDipoleLinearMatchesDenseSolve) {
   MutualOptions opt;
   opt.tol = 1e-13;
   opt.max_iterations = 500;
-  ASSERT_TRUE(solve_mutual_moments(c.x, c.mass, h0, {Kind::kLinear, kChi, 0}, pairs.csr(), opt, m, hs).converged);
+  ASSERT_TRUE(
+      solve_mutual_moments(c.x, c.mass, h0, {Kind::kLinear, kChi, 0}, pairs.csr(), opt, m, hs)
+          .converged);
   const double scale = exact.cwiseAbs().maxCoeff();
   double worst = 0;
   for (int i = 0; i < n; ++i) {
     EXPECT_LT((m[i] - exact.segment<3>(3 * i)).norm(), 1e-9 * scale) << "particle " << i;
     worst = std::max(worst, (m[i] - exact.segment<3>(3 * i)).norm() / scale);
   }
-  testing::record_validation("mutual dipoles, 27-bead cluster, LINEAR: worst norm(m_i - m_LU)/max abs(m)",
-                             "independent: dense LU solve of (I - A T) m = A H0", 0.0, worst, 1e-9, false, "-");
+  testing::record_validation(
+      "mutual dipoles, 27-bead cluster, LINEAR: worst norm(m_i - m_LU)/max abs(m)",
+      "independent: dense LU solve of (I - A T) m = A H0", 0.0, worst, 1e-9, false, "-");
 }
 
 TEST(Magnetization, MutualDipoleZeroFieldAndCutoff) {
@@ -272,27 +287,32 @@ TEST(Magnetization, MutualDipoleZeroFieldAndCutoff) {
   AllPairs pairs(n);
   std::vector<Vector3d> m(n), hs(n);
   // no applied field: no moments, converged at once
-  const MutualResult res = solve_mutual_moments(c.x, c.mass, Vector3d::Zero(), {Kind::kLinear, kChi, 0},
-                                                pairs.csr(), MutualOptions{}, m, hs);
+  const MutualResult res = solve_mutual_moments(
+      c.x, c.mass, Vector3d::Zero(), {Kind::kLinear, kChi, 0}, pairs.csr(), MutualOptions{}, m, hs);
   EXPECT_TRUE(res.converged);
   for (const auto& mi : m) EXPECT_EQ(mi.norm(), 0.0);
   // a cut-off below the lattice spacing leaves the fixed model: m = a H0 exactly
   MutualOptions opt;
   opt.cutoff = 2.0 * kR;
   const Vector3d h0(0, 0, 1e4);
-  ASSERT_TRUE(solve_mutual_moments(c.x, c.mass, h0, {Kind::kLinear, kChi, 0}, pairs.csr(), opt, m, hs).converged);
+  ASSERT_TRUE(
+      solve_mutual_moments(c.x, c.mass, h0, {Kind::kLinear, kChi, 0}, pairs.csr(), opt, m, hs)
+          .converged);
   // (M(|H|)/|H|) H vs chi H: two roundings apart, 1e-15
   double worst = 0;
   for (int i = 0; i < n; ++i) {
     EXPECT_LT((m[i] - c.mass[i] * kChi * h0).norm(), 1e-15 * c.mass[i] * kChi * h0.norm());
     worst = std::max(worst, (m[i] - c.mass[i] * kChi * h0).norm() / (c.mass[i] * kChi * h0.norm()));
   }
-  testing::record_validation("mutual dipoles, cut-off below the spacing: worst norm(m_i - chi m_p H0)/norm(chi m_p H0)",
-                             "analytic: fixed-dipole model m = chi_m m_p H0", 0.0, worst, 1e-15, false, "-");
+  testing::record_validation(
+      "mutual dipoles, cut-off below the spacing: worst norm(m_i - chi m_p H0)/norm(chi m_p H0)",
+      "analytic: fixed-dipole model m = chi_m m_p H0", 0.0, worst, 1e-15, false, "-");
   // wrong buffer sizes: refused, nothing solved
   std::vector<Vector3d> small(1);
-  EXPECT_FALSE(solve_mutual_moments(c.x, c.mass, h0, {Kind::kLinear, kChi, 0}, pairs.csr(), opt, small, hs).converged);
+  EXPECT_FALSE(
+      solve_mutual_moments(c.x, c.mass, h0, {Kind::kLinear, kChi, 0}, pairs.csr(), opt, small, hs)
+          .converged);
 }
 
 }  // namespace
-}  // namespace magfilt::forces
+}  // namespace magfilt::laws

@@ -22,7 +22,8 @@ v1::Scene scene(const std::string& dlvo = "", const std::string& magnetic = "",
     "particles": {"density_kg_m3": 1500, "diameter_m": 5e-6, "count": 20, "seed": 3},
     "contact": {"youngs_modulus_pa": 1e9, "poisson_ratio": 0.3, "restitution": 0.5 )" +
                            contact + R"(},
-    "dlvo": {)" + dlvo + R"(}, "magnetic": {)" + magnetic + R"(},
+    "dlvo": {)" + dlvo + R"(}, "magnetic": {)" +
+                           magnetic + R"(},
     "process": {"mode": "NO_FLOW"}, "stop": {"end_time_s": 1e-5}})";
   v1::Scene sc;
   EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(json, &sc).ok()) << json;
@@ -30,7 +31,8 @@ v1::Scene scene(const std::string& dlvo = "", const std::string& magnetic = "",
 }
 
 bool has_term(const Model& m, const std::string& name) {
-  return std::any_of(m.terms.begin(), m.terms.end(), [&](const TermUse& t) { return t.name == name; });
+  return std::any_of(m.terms.begin(), m.terms.end(),
+                     [&](const TermUse& t) { return t.name == name; });
 }
 
 const char* kField = R"("b_t": 0.1, "law": "LANGEVIN", "mass_susceptibility_m3_per_kg": 1e-4,
@@ -83,7 +85,8 @@ TEST(ModelTerms, HomogeneousFieldHasNoExternalMagneticForce) {
 }
 
 TEST(ModelTerms, DoubleLayerNeedsIonsAndSurfacePotential) {
-  for (const char* dl : {R"("ion_concentration_mol_m3": 10)", R"("surface_potential_v": -0.03)", ""}) {
+  for (const char* dl :
+       {R"("ion_concentration_mol_m3": 10)", R"("surface_potential_v": -0.03)", ""}) {
     const Model m = compile(scene(dl));
     EXPECT_FALSE(m.on.double_layer) << dl;
     EXPECT_FALSE(has_term(m, "double_layer")) << dl;
@@ -136,8 +139,10 @@ TEST(ModelTerms, NoFrictionNoTangentialContactHistory) {
 TEST(ModelTerms, TermListMatchesFlagsExactly) {
   // every combination of the optional pair terms: the list holds exactly the flagged ones
   for (int bits = 0; bits < 8; ++bits) {
-    const std::string dl = std::string((bits & 1) ? R"("ion_concentration_mol_m3": 10, "surface_potential_v": -0.03)" : "") +
-                           ((bits & 3) == 3 ? ", " : "") + ((bits & 2) ? R"("hamaker_j": 1e-20)" : "");
+    const std::string dl =
+        std::string((bits & 1) ? R"("ion_concentration_mol_m3": 10, "surface_potential_v": -0.03)"
+                               : "") +
+        ((bits & 3) == 3 ? ", " : "") + ((bits & 2) ? R"("hamaker_j": 1e-20)" : "");
     const Model m = compile(scene(dl, (bits & 4) ? kField : ""));
     EXPECT_EQ(has_term(m, "double_layer"), (bits & 1) != 0) << bits;
     EXPECT_EQ(has_term(m, "van_der_waals"), (bits & 2) != 0) << bits;

@@ -22,7 +22,9 @@ namespace {
 
 constexpr double kD = 1e-5, kL = 1e-4;
 
-struct P { double x, y, z, vx, vy, vz; };
+struct P {
+  double x, y, z, vx, vy, vz;
+};
 
 using magfilt::testing::num;
 
@@ -33,9 +35,11 @@ Model pair_model(const P& a, const P& b) {
            ", \"vx_m_per_s\": " + num(p.vx) + ", \"vy_m_per_s\": " + num(p.vy) +
            ", \"vz_m_per_s\": " + num(p.vz) + "}";
   };
-  const std::string json = R"({"domain": {"lx_m": 1e-4, "ly_m": 1e-4, "liquid_height_m": 1e-4, "gravity_off": true},
+  const std::string json =
+      R"({"domain": {"lx_m": 1e-4, "ly_m": 1e-4, "liquid_height_m": 1e-4, "gravity_off": true},
     "fluid": {"no_drag": true},
-    "particles": {"density_kg_m3": 2500, "diameter_m": 1e-5, "explicit": [)" + part(a) + "," + part(b) + R"(]},
+    "particles": {"density_kg_m3": 2500, "diameter_m": 1e-5, "explicit": [)" +
+      part(a) + "," + part(b) + R"(]},
     "contact": {"stiffness_model": "FORCE_EQUILIBRIUM", "f_max_n": 1e-6, "restitution": 0.7,
                 "friction_static": 0.5, "friction_dynamic": 0.4},
     "process": {"mode": "NO_FLOW"}, "numerics": {"dt_safety": 0.05}, "stop": {"end_time_s": 1e-3}})";
@@ -48,7 +52,9 @@ Model pair_model(const P& a, const P& b) {
 // near list holds it once, from whichever particle owns the entry
 Vec3 hist_of(const State& s, int i, int j) { return contact_spring(s, i, j); }
 
-bool same_bits(const Vec3& a, const Vec3& b) { return std::memcmp(a.data(), b.data(), sizeof(double) * 3) == 0; }
+bool same_bits(const Vec3& a, const Vec3& b) {
+  return std::memcmp(a.data(), b.data(), sizeof(double) * 3) == 0;
+}
 
 // a head-on pair with a sliding tangential velocity, touching at the start
 void head_on(double cx, P& a, P& b) {
@@ -120,7 +126,11 @@ TEST(ContactHistory, OpenedContactStartsAfreshOnRecontact) {
 
 // runs the pair with a rebuild before every step (so wraps happen during the contact)
 // and returns the minimum-image separation, the velocities and the number of wraps
-struct Track { Vec3 d, v0, v1; int wraps = 0; int contact_steps = 0; };
+struct Track {
+  Vec3 d, v0, v1;
+  int wraps = 0;
+  int contact_steps = 0;
+};
 Track run_pair(const Model& m, int steps) {
   State s = make_state(m);
   initialize(m, s);
@@ -147,7 +157,10 @@ TEST(PeriodicMinimumImage, PairAcrossBoundaryMovesAsPairInMiddle) {
   // wrap while the contact (and its tangential spring) persists
   // start overlapped by 1e-3 d: the onset of the contact is then not decided by rounding
   const double u = 0.05, v = 0.01, w = 0.004, s2 = std::sqrt(0.5), half = 0.4995 * kD;
-  struct Case { const char* name; Vec3 n, t; };
+  struct Case {
+    const char* name;
+    Vec3 n, t;
+  };
   for (const Case& c : {Case{"across x", Vec3(1, 0, 0), Vec3(0, 1, 0)},
                         Case{"across the corner", Vec3(s2, s2, 0), Vec3(0, 0, 1)}}) {
     auto make = [&](const Vec3& contact) {

@@ -9,8 +9,8 @@
 #include <tuple>
 #include <vector>
 
-#include "core/step/neighbor.h"
 #include "core/model/placement.h"
+#include "core/step/neighbor.h"
 
 namespace magfilt {
 namespace {
@@ -26,7 +26,10 @@ Model box_model(int n, double lx, double ly, double a_mean, double spread, doubl
   m.ly = ly;
   m.radius.resize(n);
   double sum = 0;
-  for (auto& r : m.radius) { r = a_mean * (1 + spread * (2 * rng.uniform() - 1)); sum += r; }
+  for (auto& r : m.radius) {
+    r = a_mean * (1 + spread * (2 * rng.uniform() - 1));
+    sum += r;
+  }
   m.d_mean = 2 * sum / n;
   m.skin = skin_rel * m.d_mean;
   return m;
@@ -150,7 +153,8 @@ TEST(NeighborList, HalfNearListHoldsEachPairImageOnce) {
     for (int p = 0; p < m.n; ++p)
       for (int k = s.near.offset[p]; k < s.near.offset[p + 1]; ++k) {
         const int q = s.near.j[k];
-        EXPECT_TRUE(q > p || (q == p && (s.near.sx[k] > 0 || (s.near.sx[k] == 0 && s.near.sy[k] > 0))))
+        EXPECT_TRUE(q > p ||
+                    (q == p && (s.near.sx[k] > 0 || (s.near.sx[k] == 0 && s.near.sy[k] > 0))))
             << c.name << " " << p << " -> " << q;
       }
     ASSERT_EQ(static_cast<int>(s.near.rev_k.size()), s.near.size());

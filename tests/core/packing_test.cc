@@ -13,10 +13,10 @@
 
 #include <google/protobuf/util/json_util.h>
 
-#include "core/filtration/porosity.h"
 #include "core/api.h"
-#include "tests/core/validation_record.h"
+#include "core/filtration/porosity.h"
 #include "tests/core/test_support.h"
+#include "tests/core/validation_record.h"
 
 namespace magfilt {
 namespace {
@@ -51,7 +51,9 @@ TEST(RandomPacking, PouredFrictionalSpheresReachRandomPackingPorosity) {
     z.push_back(p.z_m());
     r.push_back(0.5 * p.diameter_m());
     top = std::max(top, p.z_m() + 0.5 * p.diameter_m());
-    ke += 0.5 * mass * (p.vx_m_per_s() * p.vx_m_per_s() + p.vy_m_per_s() * p.vy_m_per_s() + p.vz_m_per_s() * p.vz_m_per_s());
+    ke += 0.5 * mass *
+          (p.vx_m_per_s() * p.vx_m_per_s() + p.vy_m_per_s() * p.vy_m_per_s() +
+           p.vz_m_per_s() * p.vz_m_per_s());
   }
   // settled: kinetic energy below 1e-5 of the potential energy of one diameter's drop
   // of every bead (the pour starts with ~1e3 times that)
@@ -65,9 +67,10 @@ TEST(RandomPacking, PouredFrictionalSpheresReachRandomPackingPorosity) {
   // (mu 0.3 with rotation lands in between; measured 0.404 in Release, seed 1)
   EXPECT_GT(eps, 0.36);
   EXPECT_LT(eps, 0.42);
-  testing::record_validation("poured bed interior porosity (mu 0.3, rotation)",
-                             "random packing 0.36-0.42 (Scott & Kilgour 1969; Onoda & Liniger 1990)",
-                             0.39, eps, 0.03, false, "-");
+  testing::record_validation(
+      "poured bed interior porosity (mu 0.3, rotation)",
+      "random packing 0.36-0.42 (Scott & Kilgour 1969; Onoda & Liniger 1990)", 0.39, eps, 0.03,
+      false, "-");
   // the wall layer is looser than the interior (wall ordering): a check that the
   // interior excluded what it should
   EXPECT_GT(filtration::porosity_between(set, lx, lx, 0, d), eps);

@@ -15,7 +15,7 @@
 #include "core/laws/van_der_waals.h"
 #include "tests/core/validation_record.h"
 
-namespace magfilt::forces {
+namespace magfilt::laws {
 namespace {
 
 using Eigen::Vector3d;
@@ -44,25 +44,29 @@ TEST(PairForces, DoubleLayerMatchesClosedForm) {
   EXPECT_NEAR(p.kappa, kappa, 1e-12 * kappa);
   EXPECT_NEAR(p.C, c_lsa, 1e-12 * c_lsa);
   testing::record_validation("double layer: inverse Debye length kappa (1 mM 1:1, 25 C)",
-                             "analytic: kappa^2 = 2 n e^2 z^2/(eps kT)", kappa, p.kappa, 1e-12, true, "1/m");
+                             "analytic: kappa^2 = 2 n e^2 z^2/(eps kT)", kappa, p.kappa, 1e-12,
+                             true, "1/m");
   testing::record_validation("double layer: LSA prefactor C (1 mM 1:1, -30 mV)",
-                             "docs/physics.md §3.1: LSA C = 64 pi eps (kT/e)^2 tanh^2(e psi/4kT)", c_lsa, p.C, 1e-12, true, "N/m^2");
+                             "docs/physics.md §3.1: LSA C = 64 pi eps (kT/e)^2 tanh^2(e psi/4kT)",
+                             c_lsa, p.C, 1e-12, true, "N/m^2");
   const double ai = 1e-6, aj = 2.5e-6;
   for (double kh : {0.01, 0.1, 1.0, 5.0, 20.0}) {
     const double h = kh / kappa, r = ai + aj + h;
-    // docs/physics.md §3.1: F = C (d_i d_j/4)(1/r^2 + kappa/r) exp(-kappa h), V = C (d_i d_j/4) exp(-kappa h)/r
+    // docs/physics.md §3.1: F = C (d_i d_j/4)(1/r^2 + kappa/r) exp(-kappa h), V = C (d_i d_j/4)
+    // exp(-kappa h)/r
     const double d_i = 2 * ai, d_j = 2 * aj;
     const double f = c_lsa * (d_i * d_j / 4) * (1 / (r * r) + kappa / r) * std::exp(-kappa * h);
     const double v = c_lsa * (d_i * d_j / 4) * std::exp(-kappa * h) / r;
     EXPECT_NEAR(force(p, ai, aj, r), f, 1e-11 * f) << "kappa h = " << kh;  // ulp-level + exp
     EXPECT_NEAR(energy(p, ai, aj, r), v, 1e-11 * v) << "kappa h = " << kh;
     if (kh == 0.01 || kh == 1.0 || kh == 20.0) {
-      testing::record_validation("double layer force, a 1 + 2.5 um, kappa h = " + fmt(kh),
-                                 "docs/physics.md §3.1: F = C (d_i d_j/4)(1/r^2 + kappa/r) exp(-kappa h)", f,
-                                 force(p, ai, aj, r), 1e-11, true, "N");
+      testing::record_validation(
+          "double layer force, a 1 + 2.5 um, kappa h = " + fmt(kh),
+          "docs/physics.md §3.1: F = C (d_i d_j/4)(1/r^2 + kappa/r) exp(-kappa h)", f,
+          force(p, ai, aj, r), 1e-11, true, "N");
       testing::record_validation("double layer energy, a 1 + 2.5 um, kappa h = " + fmt(kh),
-                                 "docs/physics.md §3.1: V = C (d_i d_j/4) exp(-kappa h)/r", v, energy(p, ai, aj, r), 1e-11,
-                                 true, "J");
+                                 "docs/physics.md §3.1: V = C (d_i d_j/4) exp(-kappa h)/r", v,
+                                 energy(p, ai, aj, r), 1e-11, true, "J");
     }
   }
 }
@@ -107,7 +111,8 @@ TEST(PairForces, DebyeLengthOfMonovalentSalt) {
     const double expected = 0.304e-9 / std::sqrt(ionic);
     EXPECT_NEAR(1.0 / p.kappa, expected, 0.01 * expected) << "I = " << ionic;
     testing::record_validation("Debye length, 1:1 salt in water 25 C, I = " + fmt(ionic) + " mol/L",
-                               "rule of thumb: 0.304 nm/sqrt(I)", expected, 1.0 / p.kappa, 0.01, true, "m");
+                               "rule of thumb: 0.304 nm/sqrt(I)", expected, 1.0 / p.kappa, 0.01,
+                               true, "m");
   }
   // divalent: the debye length scales as 1/z
   const double k1 = DoubleLayerParams::make(1.0, 1, 0.02, 298.15, 78.4).kappa;
@@ -135,11 +140,13 @@ TEST(PairForces, VanDerWaalsMatchesHamakerAndFiniteDifference) {
       const double f_ref = static_cast<double>(hamaker_force_ref(p.hamaker, ai, aj, r));
       // force: no cancellation in either form; the long-double D1 = r^2 - s^2 loses
       // s/h digits (<= 1e4 at h = 1 nm) of 1e-19: 1e-12 covers both.
-      EXPECT_NEAR(force(p, ai, aj, r), f_ref, 1e-12 * std::fabs(f_ref)) << ai << " " << aj << " " << h;
+      EXPECT_NEAR(force(p, ai, aj, r), f_ref, 1e-12 * std::fabs(f_ref))
+          << ai << " " << aj << " " << h;
       // energy: above x = 0.1 both use the closed form (double loses 6/x^2 <= 600 eps);
       // below, the series vs long double (loses 6/x^2 * 1e-19 <= 1e-13 here). tol 1e-11.
       const double u_ref = static_cast<double>(hamaker_energy_ref(p.hamaker, ai, aj, r));
-      EXPECT_NEAR(energy(p, ai, aj, r), u_ref, 1e-11 * std::fabs(u_ref)) << ai << " " << aj << " " << h;
+      EXPECT_NEAR(energy(p, ai, aj, r), u_ref, 1e-11 * std::fabs(u_ref))
+          << ai << " " << aj << " " << h;
       // F = -dU/dr; step 1e-4 h: error (dr^2/6) U'''/U' <= (dr/h)^2 = 1e-8 (U ~ 1/h near
       // contact, softer far away); rounding eps h/dr ~ 1e-12. tol 1e-6.
       const double dr = 1e-4 * h;
@@ -147,17 +154,19 @@ TEST(PairForces, VanDerWaalsMatchesHamakerAndFiniteDifference) {
       EXPECT_NEAR(force(p, ai, aj, r), fd, 1e-6 * std::fabs(fd)) << ai << " " << aj << " " << h;
       EXPECT_LT(force(p, ai, aj, r), 0.0);
       if (ai == 1e-6 && aj == 3e-6 && (h == 1e-9 || h == 1e-7 || h == 5e-6)) {
-        testing::record_validation("vdW force (Hamaker 1e-20 J), a 1 + 3 um, h = " + fmt(h * 1e9) + " nm",
-                                   "docs/physics.md §3.2: Hamaker sphere-sphere, long double", f_ref, force(p, ai, aj, r), 1e-12,
-                                   true, "N");
-        testing::record_validation("vdW energy (Hamaker 1e-20 J), a 1 + 3 um, h = " + fmt(h * 1e9) + " nm",
-                                   "docs/physics.md §3.2: Hamaker sphere-sphere, long double", u_ref, energy(p, ai, aj, r), 1e-11,
-                                   true, "J");
+        testing::record_validation(
+            "vdW force (Hamaker 1e-20 J), a 1 + 3 um, h = " + fmt(h * 1e9) + " nm",
+            "docs/physics.md §3.2: Hamaker sphere-sphere, long double", f_ref, force(p, ai, aj, r),
+            1e-12, true, "N");
+        testing::record_validation(
+            "vdW energy (Hamaker 1e-20 J), a 1 + 3 um, h = " + fmt(h * 1e9) + " nm",
+            "docs/physics.md §3.2: Hamaker sphere-sphere, long double", u_ref, energy(p, ai, aj, r),
+            1e-11, true, "J");
       }
       if (ai == 1e-6 && aj == 3e-6 && h == 1e-7)
         testing::record_validation("vdW F = -dU/dr, a 1 + 3 um, h = 100 nm",
-                                   "numerical: central difference of U, dr = 1e-4 h", fd, force(p, ai, aj, r), 1e-6,
-                                   true, "N");
+                                   "numerical: central difference of U, dr = 1e-4 h", fd,
+                                   force(p, ai, aj, r), 1e-6, true, "N");
     }
   }
   // far field: U -> -(16/9) H a_i^3 a_j^3/r^6 with relative error O(a^2/r^2) (series branch)
@@ -166,13 +175,14 @@ TEST(PairForces, VanDerWaalsMatchesHamakerAndFiniteDifference) {
               1e-4 * (16.0 / 9.0) * p.hamaker * std::pow(a / r, 6));
   testing::record_validation("vdW far field energy, a 1 um, r = 1000 a",
                              "analytic: U -> -(16/9) H a_i^3 a_j^3/r^6",
-                             -(16.0 / 9.0) * p.hamaker * std::pow(a, 6) / std::pow(r, 6), energy(p, a, a, r), 1e-4,
-                             true, "J");
+                             -(16.0 / 9.0) * p.hamaker * std::pow(a, 6) / std::pow(r, 6),
+                             energy(p, a, a, r), 1e-4, true, "J");
 }
 
 TEST(PairForces, VanDerWaalsSmallGapLimit) {
   // F/F_lim = (1 + h/s)/((1 + h/2s)^2 (1 + h/2a_eff)^2) -> 1 - h/a_eff to first order
-  // (expanding the formula of docs/physics.md §3.2), so (F/F_lim - 1)/(h/a_eff) -> -1 with an O(h/a) error.
+  // (expanding the formula of docs/physics.md §3.2), so (F/F_lim - 1)/(h/a_eff) -> -1 with an
+  // O(h/a) error.
   const VdwParams p{1e-20, 1e-15};
   for (auto [ai, aj] : {std::pair{1e-6, 1e-6}, {1e-6, 4e-6}, {2e-6, 1e-7}}) {
     const double a_eff = ai * aj / (ai + aj);
@@ -183,10 +193,10 @@ TEST(PairForces, VanDerWaalsSmallGapLimit) {
       // second-order terms are a few (h/a)^2, i.e. 10 eps relative to the first order
       EXPECT_NEAR(rel / eps, -1.0, 10 * eps + 1e-6) << ai << " " << aj << " " << eps;
       if (ai == 1e-6 && aj == 4e-6)
-        testing::record_validation("vdW small-gap limit, a 1 + 4 um, h/a_eff = " + fmt(eps) +
-                                       ": (F/F_lim - 1)/(h/a_eff)",
-                                   "analytic: F/F_lim = 1 - h/a_eff + O((h/a)^2), F_lim = -H a_eff/(6 h^2)", -1.0,
-                                   rel / eps, 10 * eps + 1e-6, false, "-");
+        testing::record_validation(
+            "vdW small-gap limit, a 1 + 4 um, h/a_eff = " + fmt(eps) + ": (F/F_lim - 1)/(h/a_eff)",
+            "analytic: F/F_lim = 1 - h/a_eff + O((h/a)^2), F_lim = -H a_eff/(6 h^2)", -1.0,
+            rel / eps, 10 * eps + 1e-6, false, "-");
     }
   }
 }
@@ -210,8 +220,8 @@ TEST(PairForces, VanDerWaalsFiniteAtContactThroughBornMinimum) {
     const double a_eff = ai * aj / s;
     const double lim = -p.hamaker * a_eff / (6 * p.h_min * p.h_min);
     EXPECT_NEAR(f_min, lim, 2 * p.h_min / a_eff * std::fabs(lim));
-    testing::record_validation("vdW Born floor at contact, a " + fmt(ai * 1e6) + " + " + fmt(aj * 1e6) +
-                                   " um, h_min 0.4 nm",
+    testing::record_validation("vdW Born floor at contact, a " + fmt(ai * 1e6) + " + " +
+                                   fmt(aj * 1e6) + " um, h_min 0.4 nm",
                                "analytic: small-gap limit -H a_eff/(6 h_min^2)", lim, f_min,
                                2 * p.h_min / a_eff, true, "N");
   }
@@ -232,7 +242,9 @@ TEST(PairForces, VanDerWaalsUnequalRadiiAreSymmetric) {
 }
 
 // scale of the pair force 3 mu0 mi mj/(4 pi r^4)
-double dip_scale(double mi, double mj, double r) { return 3 * phys::mu_0 * mi * mj / (4 * pi * std::pow(r, 4)); }
+double dip_scale(double mi, double mj, double r) {
+  return 3 * phys::mu_0 * mi * mj / (4 * pi * std::pow(r, 4));
+}
 
 TEST(PairForces, DipoleHeadToTailAttraction) {
   const double m = 2e-13, r = 3e-6;
@@ -245,12 +257,13 @@ TEST(PairForces, DipoleHeadToTailAttraction) {
   EXPECT_NEAR(f_al.z(), -expect, 1e-14 * expect);
   EXPECT_NEAR(f.head<2>().norm() + f_al.head<2>().norm(), 0.0, 1e-14 * expect);
   testing::record_validation("dipole force head to tail, m 2e-13 A m^2, r 3 um",
-                             "analytic: F = -6 mu0 m^2/(4 pi r^4)", -expect, f.z(), 1e-14, true, "N");
+                             "analytic: F = -6 mu0 m^2/(4 pi r^4)", -expect, f.z(), 1e-14, true,
+                             "N");
   const double u = dipole_energy(Vector3d(m * ez), Vector3d(m * ez), Vector3d(r * ez));
   EXPECT_NEAR(u, -2 * phys::mu_0 * m * m / (4 * pi * std::pow(r, 3)), 1e-14 * std::fabs(u));
-  testing::record_validation("dipole energy head to tail, m 2e-13 A m^2, r 3 um",
-                             "analytic: U = -2 mu0 m^2/(4 pi r^3)", -2 * phys::mu_0 * m * m / (4 * pi * std::pow(r, 3)),
-                             u, 1e-14, true, "J");
+  testing::record_validation(
+      "dipole energy head to tail, m 2e-13 A m^2, r 3 um", "analytic: U = -2 mu0 m^2/(4 pi r^3)",
+      -2 * phys::mu_0 * m * m / (4 * pi * std::pow(r, 3)), u, 1e-14, true, "J");
 }
 
 TEST(PairForces, DipoleSideBySideRepulsion) {
@@ -263,13 +276,17 @@ TEST(PairForces, DipoleSideBySideRepulsion) {
   EXPECT_NEAR(f_al.x(), expect, 1e-14 * expect);
   EXPECT_NEAR(f.tail<2>().norm() + f_al.tail<2>().norm(), 0.0, 1e-14 * expect);
   testing::record_validation("dipole force side by side, m 2e-13 A m^2, r 3 um",
-                             "analytic: F = +3 mu0 m^2/(4 pi r^4)", expect, f.x(), 1e-14, true, "N");
+                             "analytic: F = +3 mu0 m^2/(4 pi r^4)", expect, f.x(), 1e-14, true,
+                             "N");
 }
 
 TEST(PairForces, DipoleForceIsMinusEnergyGradient) {
   std::mt19937_64 rng(7);
   std::normal_distribution<double> g(0.0, 1.0);
-  auto unit = [&] { Vector3d v(g(rng), g(rng), g(rng)); return Vector3d(v.normalized()); };
+  auto unit = [&] {
+    Vector3d v(g(rng), g(rng), g(rng));
+    return Vector3d(v.normalized());
+  };
   double worst = 0;  // largest |F - F_fd| / scale over the trials, for the record
   for (int trial = 0; trial < 20; ++trial) {
     const Vector3d mi = 1e-13 * unit(), mj = 3e-13 * unit();
@@ -287,18 +304,21 @@ TEST(PairForces, DipoleForceIsMinusEnergyGradient) {
     EXPECT_LT((dipole_force(mi, mj, rij) - fd).norm(), 1e-6 * scale) << "trial " << trial;
     worst = std::max(worst, (dipole_force(mi, mj, rij) - fd).norm() / scale);
   }
-  testing::record_validation("dipole F = -grad U, worst of 20 random configurations at r 4 um: norm(F - F_fd)/scale",
-                             "numerical: central difference of U, dr = 1e-4 r; scale 3 mu0 m_i m_j/(4 pi r^4)", 0.0,
-                             worst, 1e-6, false, "-");
+  testing::record_validation(
+      "dipole F = -grad U, worst of 20 random configurations at r 4 um: norm(F - F_fd)/scale",
+      "numerical: central difference of U, dr = 1e-4 r; scale 3 mu0 m_i m_j/(4 pi r^4)", 0.0, worst,
+      1e-6, false, "-");
 }
 
 TEST(PairForces, DipoleNewtonThirdLaw) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int trial = 0; trial < 20; ++trial) {
-    const Vector3d mi(u(rng), u(rng), u(rng)), mj(u(rng), u(rng), u(rng)), rij(u(rng), u(rng), u(rng));
+    const Vector3d mi(u(rng), u(rng), u(rng)), mj(u(rng), u(rng), u(rng)),
+        rij(u(rng), u(rng), u(rng));
     const Vector3d mi_s = 1e-13 * mi, mj_s = 2e-13 * mj, r_s = 5e-6 * rij;
-    const Vector3d fi = dipole_force(mi_s, mj_s, r_s), fj = dipole_force(mj_s, mi_s, Vector3d(-r_s));
+    const Vector3d fi = dipole_force(mi_s, mj_s, r_s),
+                   fj = dipole_force(mj_s, mi_s, Vector3d(-r_s));
     // antisymmetric by construction; only the rounding of 5 a b vs 5 b a differs (1 ulp)
     const double scale = dip_scale(mi_s.norm(), mj_s.norm(), r_s.norm());
     EXPECT_LT((fi + fj).norm(), 1e-14 * scale);
@@ -321,16 +341,16 @@ TEST(PairForces, CutoffGivesRequestedForceTolerance) {
   ASSERT_GT(h_dl, 0.0);
   EXPECT_NEAR(force(dl, a, a, 2 * a + h_dl), tol * f_ref, 1e-6 * tol * f_ref);
   testing::record_validation("double layer cut-off: force at the cut-off gap, a 2 um",
-                             "requested: tol x f_ref (1e-3 x 1e-13 N)", tol * f_ref, force(dl, a, a, 2 * a + h_dl),
-                             1e-6, true, "N");
+                             "requested: tol x f_ref (1e-3 x 1e-13 N)", tol * f_ref,
+                             force(dl, a, a, 2 * a + h_dl), 1e-6, true, "N");
   EXPECT_GT(force(dl, a, a, 2 * a + 0.99 * h_dl), tol * f_ref);
   const VdwParams vdw{1e-20, 0.4e-9};
   const double h_vdw = cutoff_gap(vdw, a, f_ref, tol);
   ASSERT_GT(h_vdw, vdw.h_min);
   EXPECT_NEAR(-force(vdw, a, a, 2 * a + h_vdw), tol * f_ref, 1e-6 * tol * f_ref);
   testing::record_validation("vdW cut-off: attractive force at the cut-off gap, a 2 um",
-                             "requested: tol x f_ref (1e-3 x 1e-13 N)", tol * f_ref, -force(vdw, a, a, 2 * a + h_vdw),
-                             1e-6, true, "N");
+                             "requested: tol x f_ref (1e-3 x 1e-13 N)", tol * f_ref,
+                             -force(vdw, a, a, 2 * a + h_vdw), 1e-6, true, "N");
   const double m = 1e-13;
   const double rc = dipole_cutoff(m, f_ref, tol);
   const Vector3d ez(0, 0, 1);
@@ -363,16 +383,19 @@ TEST(PairForces, DipoleTruncationEstimatesMatchLatticeSums) {
         sum_sq += dipole_force(ez, m, m, r).squaredNorm();
       }
   // the truncated integral to L b, for the abs bound (which integrates to infinity)
-  const double bound_to_L = dipole_truncation_bound(m, n_p, rc) - dipole_truncation_bound(m, n_p, L * b);
+  const double bound_to_L =
+      dipole_truncation_bound(m, n_p, rc) - dipole_truncation_bound(m, n_p, L * b);
   EXPECT_NEAR(sum_abs, bound_to_L, 0.05 * bound_to_L);
-  EXPECT_NEAR(std::sqrt(sum_sq), dipole_truncation_rms(m, n_p, rc), 0.05 * dipole_truncation_rms(m, n_p, rc));
-  testing::record_validation("dipole truncation: SC lattice sum of abs(F) from r_c = 12 b to 100 b",
-                             "docs/physics.md §3.6: integral estimate of the neglected abs(F) (truncation bound)", bound_to_L, sum_abs,
-                             0.05, true, "N");
+  EXPECT_NEAR(std::sqrt(sum_sq), dipole_truncation_rms(m, n_p, rc),
+              0.05 * dipole_truncation_rms(m, n_p, rc));
+  testing::record_validation(
+      "dipole truncation: SC lattice sum of abs(F) from r_c = 12 b to 100 b",
+      "docs/physics.md §3.6: integral estimate of the neglected abs(F) (truncation bound)",
+      bound_to_L, sum_abs, 0.05, true, "N");
   testing::record_validation("dipole truncation: SC lattice rms force beyond r_c = 12 b",
-                             "docs/physics.md §3.6: integral estimate of the neglected rms force", dipole_truncation_rms(m, n_p, rc),
-                             std::sqrt(sum_sq), 0.05, true, "N");
+                             "docs/physics.md §3.6: integral estimate of the neglected rms force",
+                             dipole_truncation_rms(m, n_p, rc), std::sqrt(sum_sq), 0.05, true, "N");
 }
 
 }  // namespace
-}  // namespace magfilt::forces
+}  // namespace magfilt::laws

@@ -20,7 +20,9 @@
 namespace magfilt {
 namespace {
 
-struct Moments { double mean, sd, mu4; };
+struct Moments {
+  double mean, sd, mu4;
+};
 
 // moments of the law truncated to [lo, hi]: simpson quadrature of the pdf (normal in d,
 // or normal in ln d), 20000 intervals (error far below the statistical tolerance)
@@ -82,14 +84,17 @@ TEST(ParticleSizes, MeanAndSpreadMatchTruncatedLaw) {
     const double se_sd = std::sqrt(ref.mu4 - std::pow(ref.sd, 4)) / (2 * ref.sd * std::sqrt(n));
     EXPECT_NEAR(mean, ref.mean, 4 * se_mean) << c.name;
     EXPECT_NEAR(sd, ref.sd, 4 * se_sd) << c.name;
-    testing::record_validation(std::string(c.name) + ": mean diameter", "quadrature of the truncated law",
-                               ref.mean * 1e6, mean * 1e6, 4 * se_mean * 1e6, false, "um");
-    testing::record_validation(std::string(c.name) + ": sd of diameter", "quadrature of the truncated law",
-                               ref.sd * 1e6, sd * 1e6, 4 * se_sd * 1e6, false, "um");
+    testing::record_validation(std::string(c.name) + ": mean diameter",
+                               "quadrature of the truncated law", ref.mean * 1e6, mean * 1e6,
+                               4 * se_mean * 1e6, false, "um");
+    testing::record_validation(std::string(c.name) + ": sd of diameter",
+                               "quadrature of the truncated law", ref.sd * 1e6, sd * 1e6,
+                               4 * se_sd * 1e6, false, "um");
     // the truncation matters in the strong cases: the untruncated sd is far outside 4 se
-    const double untrunc_sd = c.law == SizeLaw::kNormal
-                                  ? c.sigma
-                                  : c.d * std::sqrt((std::exp(c.sigma * c.sigma) - 1) * std::exp(c.sigma * c.sigma));
+    const double untrunc_sd =
+        c.law == SizeLaw::kNormal
+            ? c.sigma
+            : c.d * std::sqrt((std::exp(c.sigma * c.sigma) - 1) * std::exp(c.sigma * c.sigma));
     if (std::string(c.name).find("strong") != std::string::npos)
       EXPECT_GT(std::abs(sd - untrunc_sd), 20 * se_sd) << c.name;
   }
@@ -126,8 +131,9 @@ TEST(ParticleSizes, SolidsFractionHoldsForLogNormal) {
   const double box = m.lx * m.ly * m.liquid_height0;
   // the draw stops nearest the target: |V - phi V_box| <= half the largest particle
   EXPECT_NEAR(vol / box, 0.1, 0.5 * vmax / box);
-  testing::record_validation("solids fraction from a log-normal draw", "scene: solids_volume_fraction",
-                             0.1, vol / box, 0.5 * vmax / box, false, "-");
+  testing::record_validation("solids fraction from a log-normal draw",
+                             "scene: solids_volume_fraction", 0.1, vol / box, 0.5 * vmax / box,
+                             false, "-");
   EXPECT_GT(m.n, 100);
 }
 

@@ -26,7 +26,8 @@ using magfilt::testing::num;
 Model compiled(const std::string& particles, double lx, double h) {
   const std::string json = R"({"domain": {"lx_m": )" + num(lx) + R"(, "ly_m": )" + num(lx) +
                            R"(, "liquid_height_m": )" + num(h) + R"(},
-    "particles": {"density_kg_m3": 2500, "diameter_m": 1e-5, )" + particles + R"(},
+    "particles": {"density_kg_m3": 2500, "diameter_m": 1e-5, )" +
+                           particles + R"(},
     "contact": {"stiffness_model": "FORCE_EQUILIBRIUM", "f_max_n": 1e-6},
     "process": {"mode": "NO_FLOW"}, "stop": {"end_time_s": 1e-3}})";
   v1::Scene sc;
@@ -49,11 +50,19 @@ double min_gap(const Model& m) {
 }
 
 TEST(RandomPlacement, NoOverlapAcrossPeriodicImages) {
-  struct Case { const char* name; std::string p; double lx, h; };
+  struct Case {
+    const char* name;
+    std::string p;
+    double lx, h;
+  };
   const Case cases[] = {
-      {"polydisperse, phi 0.25", R"("distribution": "LOG_NORMAL", "diameter_sigma_ln": 0.4, "solids_volume_fraction": 0.25, "seed": 4)", 1e-4, 1.5e-4},
+      {"polydisperse, phi 0.25",
+       R"("distribution": "LOG_NORMAL", "diameter_sigma_ln": 0.4, "solids_volume_fraction": 0.25, "seed": 4)",
+       1e-4, 1.5e-4},
       // a box of 2.5 mean diameters: most pairs meet through an image
-      {"narrow box, phi 0.3", R"("distribution": "NORMAL", "diameter_sigma_m": 2e-6, "solids_volume_fraction": 0.3, "seed": 5)", 2.5e-5, 4e-4},
+      {"narrow box, phi 0.3",
+       R"("distribution": "NORMAL", "diameter_sigma_m": 2e-6, "solids_volume_fraction": 0.3, "seed": 5)",
+       2.5e-5, 4e-4},
   };
   for (const Case& c : cases) {
     const Model m = compiled(c.p, c.lx, c.h);
@@ -101,12 +110,14 @@ TEST(RandomPlacement, FillsTheSuspensionUniformly) {
   testing::record_validation("placement: mean centre height", "uniform over the suspension: H/2",
                              0.5 * m.liquid_height0 * 1e6, zmean * 1e6, 4 * se * 1e6, false, "um");
   // the solids fraction of the suspension is the one asked for (count / height chosen so)
-  const double phi = m.n * 4.0 / 3.0 * std::numbers::pi * a * a * a / (m.lx * m.ly * m.liquid_height0);
+  const double phi =
+      m.n * 4.0 / 3.0 * std::numbers::pi * a * a * a / (m.lx * m.ly * m.liquid_height0);
   EXPECT_NEAR(phi, 0.1, 1e-9);
 }
 
 TEST(RandomPlacement, SameSeedSamePlacement) {
-  const std::string p = R"("distribution": "LOG_NORMAL", "diameter_sigma_ln": 0.3, "count": 400, "seed": )";
+  const std::string p =
+      R"("distribution": "LOG_NORMAL", "diameter_sigma_ln": 0.3, "count": 400, "seed": )";
   const Model a = compiled(p + "17", 1.5e-4, 2e-4), b = compiled(p + "17", 1.5e-4, 2e-4),
               c = compiled(p + "18", 1.5e-4, 2e-4);
   EXPECT_EQ(a.radius, b.radius);

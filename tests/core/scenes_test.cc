@@ -7,8 +7,8 @@
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 
-#include "core/model/compile.h"
 #include "core/api.h"
+#include "core/model/compile.h"
 
 namespace fs = std::filesystem;
 
@@ -50,7 +50,7 @@ TEST(ShippedScenes, AllParseValidateAndCompile) {
 }
 
 TEST(ShippedScenes, RequiredScenesExist) {
-  for (const char* name : {"two-particle-collision.json", "stokes-settling.json", "dipole-pair.json",
-                           "settling-bed.json", "quickstart.json"})
+  for (const char* name : {"two-particle-collision.json", "stokes-settling.json",
+                           "dipole-pair.json", "settling-bed.json", "quickstart.json"})
     EXPECT_TRUE(fs::exists(fs::path(MAGFILT_SOURCE_DIR) / "scenes" / name)) << name;
 }

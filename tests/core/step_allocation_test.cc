@@ -45,7 +45,9 @@ void expect_no_allocation_in_steps(int threads) {
                  "saturation_a_m2_per_kg": 30, "moment_model": "MUTUAL"},
     "process": {"pressure_pa": 1e5, "medium_resistance_per_m": 1e10},
     "numerics": {"analysis_every": 5, "flow_update_every": 3, "moment_update_every": 4},
-    "stop": {"end_time_s": 1}})", &sc).ok());
+    "stop": {"end_time_s": 1}})",
+                                                          &sc)
+                  .ok());
   sc.mutable_numerics()->set_threads(threads);
   const Model m = compile(sc);
   ASSERT_TRUE(m.on.dipole && m.on.mutual_dipole && m.on.tangential && m.on.rotation &&
@@ -65,7 +67,8 @@ void expect_no_allocation_in_steps(int threads) {
   g_counting = false;
   // the window must have exercised the rebuild path, or the test proves little
   EXPECT_GT(s.near.builds, builds0);
-  EXPECT_EQ(g_allocations.load(), 0) << "heap allocations in 2000 steps on " << threads << " thread(s)";
+  EXPECT_EQ(g_allocations.load(), 0)
+      << "heap allocations in 2000 steps on " << threads << " thread(s)";
   // and the threaded loop really ran in parts
   if (p) EXPECT_EQ(p->last_parts(), threads);
 }

@@ -28,7 +28,8 @@ v1::Scene scene(bool flow, double u, v1::Integrator integ) {
   p->set_density_kg_m3(kRho), p->set_diameter_m(kD);
   auto* q = p->add_explicit_();
   q->set_x_m(5e-5), q->set_y_m(5e-5), q->set_z_m(5e-4);
-  sc.mutable_contact()->set_stiffness_model(v1::FORCE_EQUILIBRIUM), sc.mutable_contact()->set_f_max_n(1e-9);
+  sc.mutable_contact()->set_stiffness_model(v1::FORCE_EQUILIBRIUM),
+      sc.mutable_contact()->set_f_max_n(1e-9);
   if (flow) {
     // uniform downward flow, no cake: the fluid velocity the particle sees is -u
     sc.mutable_process()->set_mode(v1::CONSTANT_RATE);
@@ -49,7 +50,10 @@ std::vector<double> trace(const v1::Scene& sc, double t_end, double* dt) {
   State s = make_state(m);
   initialize(m, s);
   std::vector<double> v{s.v[0].z()};
-  while (s.t < t_end) { step(m, s); v.push_back(s.v[0].z()); }
+  while (s.t < t_end) {
+    step(m, s);
+    v.push_back(s.v[0].z());
+  }
   *dt = m.dt;
   return v;
 }
@@ -57,7 +61,8 @@ std::vector<double> trace(const v1::Scene& sc, double t_end, double* dt) {
 const v1::Integrator kAll[] = {v1::VELOCITY_VERLET, v1::ABM3, v1::BEEMAN, v1::EULER};
 
 TEST(StokesSettling, TerminalVelocityWithBuoyancy) {
-  // docs/physics.md §2.2: v_t = (rho_s - rho_l) g d^2/(18 eta) (no added mass, no basset force in the model)
+  // docs/physics.md §2.2: v_t = (rho_s - rho_l) g d^2/(18 eta) (no added mass, no basset force in
+  // the model)
   const double v_t = (kRho - kRhoL) * kG * kD * kD / (18 * kEta);
   for (auto integ : kAll) {
     double dt = 0;
@@ -65,8 +70,9 @@ TEST(StokesSettling, TerminalVelocityWithBuoyancy) {
     // after 30 tau the transient is e^-30 = 1e-13; a fixed point of every scheme is
     // the exact terminal speed, so only rounding remains: 1e-9 relative
     EXPECT_NEAR(-v.back(), v_t, 1e-9 * v_t) << v1::Integrator_Name(integ);
-    testing::record_validation(std::string("terminal settling velocity, ") + v1::Integrator_Name(integ),
-                               "Stokes: (rho_s - rho_l) g d^2/(18 eta)", v_t, -v.back(), 1e-9, true, "m/s");
+    testing::record_validation(
+        std::string("terminal settling velocity, ") + v1::Integrator_Name(integ),
+        "Stokes: (rho_s - rho_l) g d^2/(18 eta)", v_t, -v.back(), 1e-9, true, "m/s");
   }
 }
 
@@ -92,7 +98,8 @@ TEST(StokesSettling, RelaxesToFluidVelocityWithTauP) {
     EXPECT_NEAR(tau, kTau, tol * kTau) << v1::Integrator_Name(integ);
     EXPECT_NEAR(v.back(), -u * (1 - std::exp(-5.0)), 5e-3 * u) << v1::Integrator_Name(integ);
     testing::record_validation(std::string("drag relaxation time, ") + v1::Integrator_Name(integ),
-                               "docs/physics.md §2.2: tau_p = rho_s d^2/(18 eta), exponential fit", kTau, tau, tol, true, "s");
+                               "docs/physics.md §2.2: tau_p = rho_s d^2/(18 eta), exponential fit",
+                               kTau, tau, tol, true, "s");
   }
 }
 

@@ -16,8 +16,8 @@ namespace magfilt::testing {
 // tolerance: allowed |measured - reference| in the same unit (or relative when
 // `relative`); source: where the reference comes from ("docs/physics.md §4.6: Hertz contact time").
 inline void record_validation(const std::string& case_name, const std::string& source,
-                              double reference, double measured, double tolerance,
-                              bool relative, const std::string& unit) {
+                              double reference, double measured, double tolerance, bool relative,
+                              const std::string& unit) {
   const char* path = std::getenv("MAGFILT_VALIDATION_OUT");
   if (!path || !*path) return;
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();

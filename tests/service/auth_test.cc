@@ -4,8 +4,8 @@
 
 #include <fstream>
 
-#include <gtest/gtest.h>
 #include <grpcpp/security/credentials.h>
+#include <gtest/gtest.h>
 
 #include "server/auth.h"
 #include "server/listen.h"
@@ -120,7 +120,8 @@ std::unique_ptr<v1::JobService::Stub> stub_with(const std::string& addr, const s
 TEST(Auth, TokensAndOwnersOverGrpc) {
   TempDir dir;
   std::string tokens = dir.path() + "/tokens";
-  std::ofstream(tokens) << "alice aaaaaaaaaaaaaaaa\nbob bbbbbbbbbbbbbbbb\nroot rrrrrrrrrrrrrrrr admin\n";
+  std::ofstream(tokens)
+      << "alice aaaaaaaaaaaaaaaa\nbob bbbbbbbbbbbbbbbb\nroot rrrrrrrrrrrrrrrr admin\n";
   ::chmod(tokens.c_str(), 0600);
   DaemonOptions o;
   o.listen = {"127.0.0.1:0"};

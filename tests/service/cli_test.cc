@@ -60,8 +60,7 @@ TEST_F(CliTest, SubmitPrintsTheIdAloneAndWatchExitsZero) {
   EXPECT_EQ(cli::samples(ctx_, id, true), 0);
   std::string csv = testing::internal::GetCapturedStdout();
   EXPECT_EQ(csv.rfind(io::samples_csv_header(), 0), 0u);
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'),
-            1 + daemon_->daemon().store().max_seq(id));
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + daemon_->daemon().store().max_seq(id));
 
   // particles --csv: magfilt-sim's particles.csv bytes for the stored particles.
   std::string want = io::particles_csv_header();

@@ -33,7 +33,8 @@ v1::Job create(TestDaemon& d, const v1::Scene& scene) {
 
 v1::Job wait_final(TestDaemon& d, const std::string& id, double timeout_s) {
   v1::Job job;
-  auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(int64_t(timeout_s * 1e3));
+  auto until =
+      std::chrono::steady_clock::now() + std::chrono::milliseconds(int64_t(timeout_s * 1e3));
   while (std::chrono::steady_clock::now() < until) {
     v1::GetJobRequest req;
     req.set_id(id);
@@ -95,7 +96,8 @@ TEST(Failure, SamplesThatDoNotFitFailTheJobWithTheReason) {
   v1::Job a = create(d, s);
   v1::Job done = wait_final(d, a.id(), 60);
   ASSERT_EQ(done.state(), v1::FAILED) << done.error();
-  EXPECT_NE(done.error().find("storage error while the job ran"), std::string::npos) << done.error();
+  EXPECT_NE(done.error().find("storage error while the job ran"), std::string::npos)
+      << done.error();
   // reads go on.
   v1::ListSamplesRequest sr;
   sr.set_id(a.id());

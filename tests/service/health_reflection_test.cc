@@ -100,8 +100,8 @@ TEST(HealthAndReflection, ReflectionListsTheJobService) {
   grpc::GenericStub stub(grpc::CreateChannel(d.addr(), grpc::InsecureChannelCredentials()));
   grpc::CompletionQueue cq;
   auto ctx = TestDaemon::ctx();
-  auto call = stub.PrepareCall(ctx.get(),
-                               "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo", &cq);
+  auto call = stub.PrepareCall(
+      ctx.get(), "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo", &cq);
   void* tag = nullptr;
   bool ok = false;
   auto step = [&](intptr_t want) {

@@ -79,9 +79,9 @@ const char* kScene = R"({
 })";
 
 TEST(SceneJson, OverridesApplyWhateverTheFileSpelling) {
-  auto s = scene_with_overrides(kScene, {"process.pressure_pa=1.6e5", "numerics.integrator=ABM3",
-                                         "magnetic.b_t=0.1", "particles.density_kg_m3=3000",
-                                         "particles.count=40", "particles.seed=7"});
+  auto s = scene_with_overrides(
+      kScene, {"process.pressure_pa=1.6e5", "numerics.integrator=ABM3", "magnetic.b_t=0.1",
+               "particles.density_kg_m3=3000", "particles.count=40", "particles.seed=7"});
   EXPECT_DOUBLE_EQ(s.process().pressure_pa(), 1.6e5);
   EXPECT_EQ(s.process().mode(), v1::CONSTANT_PRESSURE);
   EXPECT_EQ(s.numerics().integrator(), v1::ABM3);
@@ -119,7 +119,8 @@ std::string error_of(const std::vector<std::string>& sets) {
 TEST(SceneJson, UnknownFieldSuggestsTheClosestAndListsTheFields) {
   const std::string e = error_of({"process.presure_pa=1"});
   EXPECT_NE(e.find("process.presure_pa: no such field; did you mean process.pressure_pa?"),
-            std::string::npos) << e;
+            std::string::npos)
+      << e;
   EXPECT_NE(e.find("(process has mode, pressure_pa,"), std::string::npos) << e;
   // nothing close: no suggestion, the list only
   const std::string far = error_of({"process.zzzzzzzzzz=1"});
@@ -146,7 +147,8 @@ TEST(SceneJson, EnumValuesMatchInAnyCaseAndUnknownOnesListTheValues) {
   const std::string e = error_of({"numerics.integrator=RK4"});
   EXPECT_NE(e.find("numerics.integrator: \"RK4\" is not a value of Integrator; one of "
                    "VELOCITY_VERLET, ABM3, BEEMAN, EULER"),
-            std::string::npos) << e;
+            std::string::npos)
+      << e;
 }
 
 TEST(SceneJson, CanonicalJsonIsStable) {

@@ -37,8 +37,8 @@ void expect_refused(const grpc::Status& st, grpc::StatusCode code,
                     const std::vector<std::string>& words) {
   EXPECT_EQ(st.error_code(), code) << st.error_message();
   for (const auto& w : words) {
-    EXPECT_NE(st.error_message().find(w), std::string::npos) << "'" << w << "' not in: "
-                                                             << st.error_message();
+    EXPECT_NE(st.error_message().find(w), std::string::npos)
+        << "'" << w << "' not in: " << st.error_message();
   }
 }
 

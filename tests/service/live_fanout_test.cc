@@ -74,7 +74,6 @@ v1::Job create(TestDaemon& d) {
   return job;
 }
 
-
 TEST(LiveFanout, SamplesAreCommittedInBatchesAndAtTheEnd) {
   TempDir dir;
   Gate gate(100, 10);
@@ -119,7 +118,8 @@ TEST(LiveFanout, ALateWatcherGetsStoredThenLiveSamplesWithoutGaps) {
   ASSERT_TRUE(gate.wait_emitted());
 
   grpc::ClientContext ctx;
-  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(int64_t(kWaitBoundS * 1000)));
+  ctx.set_deadline(std::chrono::system_clock::now() +
+                   std::chrono::milliseconds(int64_t(kWaitBoundS * 1000)));
   v1::WatchJobRequest req;
   req.set_id(job.id());
   req.set_from_seq(1);
@@ -152,7 +152,8 @@ TEST(LiveFanout, WatchersOfARunningJobAreToldToReconnectOnShutdown) {
   v1::Job job = create(d);
   ASSERT_TRUE(gate.wait_emitted());
   grpc::ClientContext ctx;
-  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(int64_t(kWaitBoundS * 1000)));
+  ctx.set_deadline(std::chrono::system_clock::now() +
+                   std::chrono::milliseconds(int64_t(kWaitBoundS * 1000)));
   v1::WatchJobRequest req;
   req.set_id(job.id());
   auto reader = d.stub().WatchJob(&ctx, req);

@@ -20,7 +20,8 @@ struct Watched {
 Watched watch(v1::JobService::Stub& stub, const std::string& id, int64_t from_seq,
               size_t stop_after = SIZE_MAX) {
   grpc::ClientContext ctx;
-  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(int64_t(kWaitBoundS * 1000)));
+  ctx.set_deadline(std::chrono::system_clock::now() +
+                   std::chrono::milliseconds(int64_t(kWaitBoundS * 1000)));
   v1::WatchJobRequest req;
   req.set_id(id);
   req.set_from_seq(from_seq);
@@ -57,7 +58,6 @@ v1::Job get(TestDaemon& d, const std::string& id, grpc::Status* st_out = nullptr
   if (st_out) *st_out = st;
   return job;
 }
-
 
 void expect_consecutive(const std::vector<v1::Sample>& s, int64_t first) {
   for (size_t i = 0; i < s.size(); ++i) {
@@ -427,8 +427,8 @@ TEST(Service, ListParticlesIsFailedPreconditionUntilTheJobEnds) {
   v1::Job queued = create(d, tiny_scene());
   ASSERT_EQ(wait_for_state(d, running.id(), v1::RUNNING).state(), v1::RUNNING);
   ASSERT_EQ(get(d, queued.id()).state(), v1::QUEUED);
-  for (const auto& [id, state] : {std::pair{running.id(), "RUNNING"},
-                                  std::pair{queued.id(), "QUEUED"}}) {
+  for (const auto& [id, state] :
+       {std::pair{running.id(), "RUNNING"}, std::pair{queued.id(), "QUEUED"}}) {
     auto st = list_particles(d, id, 0).status;
     EXPECT_EQ(st.error_code(), grpc::StatusCode::FAILED_PRECONDITION) << id;
     EXPECT_NE(st.error_message().find(state), std::string::npos) << st.error_message();
@@ -483,9 +483,8 @@ TEST(Service, ListParticlesPagesStayUnderTheDefaultMessageLimit) {
 
 TEST(Service, ACoreThatThrowsFailsTheJobNotTheDaemon) {
   TempDir dir;
-  TestDaemon d(dir.path() + "/f.db", 1, [](const v1::Scene&, RunSink&) -> RunOutcome {
-    throw std::runtime_error("boom");
-  });
+  TestDaemon d(dir.path() + "/f.db", 1,
+               [](const v1::Scene&, RunSink&) -> RunOutcome { throw std::runtime_error("boom"); });
   v1::Job job = create(d, tiny_scene());
   Watched w = watch(d.stub(), job.id(), 1);
   ASSERT_TRUE(w.status.ok());

@@ -44,7 +44,8 @@ std::string pragma(const std::string& path, const std::string& name) {
   sqlite3_stmt* st = nullptr;
   sqlite3_prepare_v2(db, ("PRAGMA " + name).c_str(), -1, &st, nullptr);
   std::string out;
-  if (sqlite3_step(st) == SQLITE_ROW) out = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
+  if (sqlite3_step(st) == SQLITE_ROW)
+    out = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
   sqlite3_finalize(st);
   sqlite3_close(db);
   return out;
@@ -83,9 +84,7 @@ TEST(Store, RefusesNewerSchema) {
 TEST(Store, RefusesATableMissingARecordColumn) {
   TempDir dir;
   std::string path = dir.path() + "/cols.db";
-  {
-    JobStore store(path);
-  }
+  { JobStore store(path); }
   {
     db::Db raw(path);
     raw.exec("ALTER TABLE samples DROP COLUMN pressure_pa");
@@ -200,7 +199,8 @@ TEST(Store, TransitionsAreConditional) {
 TEST(Store, ListsNewestFirstInPages) {
   TempDir dir;
   JobStore store(dir.path() + "/p.db");
-  for (int i = 0; i < 7; ++i) store.insert_job(new_job("00000000000000e" + std::to_string(i)), "{}");
+  for (int i = 0; i < 7; ++i)
+    store.insert_job(new_job("00000000000000e" + std::to_string(i)), "{}");
   ASSERT_TRUE(store.mark_running("00000000000000e3", now_us()));
   std::vector<std::string> seen;
   int64_t key = 0;
