@@ -66,17 +66,15 @@ void check_enum(json& v, const gp::FieldDescriptor* f, const std::string& path, 
                    "; one of " + list(names));
 }
 
-void check_message(json& obj, const gp::Descriptor* d, const std::string& path, int depth,
-                   bool& changed);
+void check_message(json& obj, const gp::Descriptor* d, const std::string& path, bool& changed);
 
-void check_value(json& v, const gp::FieldDescriptor* f, const std::string& path, int depth,
-                 bool& changed) {
+void check_value(json& v, const gp::FieldDescriptor* f, const std::string& path, bool& changed) {
   if (f->is_map()) return;  // user keys: nothing to check against the descriptor
   auto one = [&](json& x, const std::string& p) {
     if (f->type() == gp::FieldDescriptor::TYPE_ENUM) check_enum(x, f, p, changed);
     if (f->type() == gp::FieldDescriptor::TYPE_MESSAGE && x.is_object() &&
         f->message_type()->file()->package() == "magfilt.v1")
-      check_message(x, f->message_type(), p, depth + 1, changed);
+      check_message(x, f->message_type(), p, changed);
   };
   if (f->is_repeated() && v.is_array()) {
     for (size_t i = 0; i < v.size(); ++i) one(v[i], path + "[" + std::to_string(i) + "]");
@@ -85,9 +83,7 @@ void check_value(json& v, const gp::FieldDescriptor* f, const std::string& path,
   }
 }
 
-void check_message(json& obj, const gp::Descriptor* d, const std::string& path, int depth,
-                   bool& changed) {
-  if (depth > 32) throw SceneError(path + ": nested deeper than any scene message");
+void check_message(json& obj, const gp::Descriptor* d, const std::string& path, bool& changed) {
   for (auto it = obj.begin(); it != obj.end(); ++it) {
     const std::string& key = it.key();
     const gp::FieldDescriptor* f = d->FindFieldByName(key);
@@ -100,7 +96,7 @@ void check_message(json& obj, const gp::Descriptor* d, const std::string& path, 
                        (near.empty() ? "" : "; did you mean " + at(path, near) + "?") + " (" +
                        (path.empty() ? "a scene" : path) + " has " + list(names) + ")");
     }
-    check_value(it.value(), f, at(path, key), depth, changed);
+    check_value(it.value(), f, at(path, key), changed);
   }
 }
 
@@ -142,7 +138,7 @@ std::string check_scene_json(const std::string& json_text) {
   json tree = json::parse(json_text, nullptr, /*allow_exceptions=*/false);
   if (tree.is_discarded() || !tree.is_object()) return json_text;
   bool changed = false;
-  check_message(tree, v1::Scene::descriptor(), "", 0, changed);
+  check_message(tree, v1::Scene::descriptor(), "", changed);
   return changed ? tree.dump() : json_text;
 }
 

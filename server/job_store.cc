@@ -480,16 +480,7 @@ void JobStore::save_checkpoint(const std::string& id, const std::vector<v1::Samp
                                const Checkpoint& c) {
   std::lock_guard lk(mu_);
   db::Tx tx(db_);
-  if (!samples.empty()) {
-    auto& st = db_.prepare("INSERT OR REPLACE INTO samples (job_id, " + sample_cols() +
-                           ") VALUES (?1, " + db::placeholders(*v1::Sample::descriptor(), 2) + ")");
-    for (const auto& s : samples) {
-      st.reset();
-      st.bind(1, id);
-      db::bind_record(st, 2, s);
-      st.run();
-    }
-  }
+  append_samples_locked(id, samples);
   db_.prepare(
          "INSERT OR REPLACE INTO checkpoints (job_id, step, t_s, seq, attempt, write_us, state) "
          "VALUES (?1, ?2, ?3, ?4, (SELECT attempts FROM jobs WHERE id = ?1), ?5, ?6)")

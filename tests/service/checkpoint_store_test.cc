@@ -11,16 +11,6 @@
 namespace magfilt {
 namespace {
 
-v1::Job new_job(const std::string& id) {
-  v1::Job j;
-  j.set_id(id);
-  j.set_display_name("job " + id);
-  j.set_scene_hash("h-" + id);
-  j.set_code_version("test");
-  *j.mutable_create_time() = google::protobuf::util::TimeUtil::MicrosecondsToTimestamp(now_us());
-  return j;
-}
-
 v1::Sample sample(int64_t seq) {
   v1::Sample s;
   s.set_seq(seq);

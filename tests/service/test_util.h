@@ -5,9 +5,24 @@
 #include <filesystem>
 #include <string>
 
+#include <google/protobuf/util/time_util.h>
+
+#include "magfilt/v1/job.pb.h"
 #include "magfilt/v1/scene.pb.h"
+#include "server/job_store.h"
 
 namespace magfilt {
+
+// a QUEUED-to-be job as JobStore::insert_job takes it, created now.
+inline v1::Job new_job(const std::string& id) {
+  v1::Job j;
+  j.set_id(id);
+  j.set_display_name("job " + id);
+  j.set_scene_hash("h-" + id);
+  j.set_code_version("test");
+  *j.mutable_create_time() = google::protobuf::util::TimeUtil::MicrosecondsToTimestamp(now_us());
+  return j;
+}
 
 // a fresh directory under $TMPDIR, removed with its contents at scope end.
 class TempDir {
