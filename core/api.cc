@@ -16,6 +16,7 @@
 #include "core/step/checkpoint.h"
 #include "core/step/integrate.h"
 #include "core/step/parallel.h"
+#include "core/step/particle_order.h"
 #include "core/step/step.h"
 
 namespace magfilt {
@@ -80,7 +81,7 @@ std::string health_message(Health h, const Model& m, const State& s, double v_li
              "; the contacts are too soft for the load (raise contact.f_max_n or "
              "youngs_modulus_pa) or dt is too large";
     case Health::kBlowUp:
-      return "energy blow-up: particle " + std::to_string(culprit) + " moves at " +
+      return "energy blow-up: particle " + std::to_string(s.id[culprit]) + " moves at " +
              sig(s.v[culprit].norm(), 3) + " m/s, over 100x the fastest speed the scene drives (" +
              sig(v_limit / 100, 3) + " m/s)" + where + hint + "; lower numerics.dt_s";
     case Health::kMomentBound:
@@ -262,6 +263,7 @@ RunOutcome run_impl(const v1::Scene& scene, RunSink& sink, const Model* compiled
     out.status = RunOutcome::Status::kSucceeded;
   }
   const double wall = wall_now();
+  restore_id_order(m, s);  // the outputs read the particles by index = id
   out.result = results.finish(s, stop, wall);
   // the state the run ended with (succeeded or failed; a cancelled run, which a daemon
   // shutdown resumes from its checkpoint, ends without one). Taken at the step of the last

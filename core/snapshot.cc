@@ -34,16 +34,18 @@ v1::Snapshot take_snapshot(const Model& m, const State& s, int64_t seq, bool fin
   const bool moments = n > 0 && (held || has_fixed_moments(m));
   if (moments) out.mutable_moments_a_m2()->Reserve(3 * n);
   std::string cake(static_cast<size_t>(n), '\0');
-  for (int i = 0; i < n; ++i) {
-    out.add_ids(i);
-    out.add_diameters_m(2 * m.radius[i]);
+  // by particle id, wherever the state stores it (core/step/particle_order.h)
+  for (int id = 0; id < n; ++id) {
+    const int i = s.index_of[id];
+    out.add_ids(id);
+    out.add_diameters_m(2 * m.radius[id]);
     for (int k = 0; k < 3; ++k) out.add_positions_m(s.x[i][k]);
     for (int k = 0; k < 3; ++k) out.add_velocities_m_per_s(s.v[i][k]);
     if (moments) {
-      const Vec3 mi = held ? s.m[i] : Vec3(m.moment[i] * m.mag.dir);
+      const Vec3 mi = held ? s.m[i] : Vec3(m.moment[id] * m.mag.dir);
       for (int k = 0; k < 3; ++k) out.add_moments_a_m2(mi[k]);
     }
-    if (i < static_cast<int>(s.in_cake.size()) && s.in_cake[i]) cake[i] = 1;
+    if (id < static_cast<int>(s.in_cake.size()) && s.in_cake[id]) cake[id] = 1;
   }
   out.set_in_cake(std::move(cake));
   return out;

@@ -17,6 +17,7 @@
 #include "core/model/time_scales.h"
 #include "core/step/integrate.h"
 #include "core/step/neighbor.h"
+#include "core/step/particle_order.h"
 
 namespace magfilt {
 
@@ -284,6 +285,23 @@ Model compile(const v1::Scene& sc) {
                                                  : IntegratorKind::kVelocityVerlet;
   m.allow_unstable = nu.allow_unstable();
   m.threads = std::max(1, int(spec::or_default(nu, "threads")));
+  // storage order (core/step/particle_order.h): AUTO re-sorts from kSpatialStorageMin on
+  constexpr int kSpatialStorageMin = 1024;
+  switch (nu.particle_storage()) {
+    case v1::STORAGE_SPATIAL:
+      m.spatial_storage = true;
+      m.storage_why = "numerics.particle_storage SPATIAL";
+      break;
+    case v1::STORAGE_BY_ID:
+      m.spatial_storage = false;
+      m.storage_why = "numerics.particle_storage BY_ID";
+      break;
+    default:
+      m.spatial_storage = m.n >= kSpatialStorageMin;
+      m.storage_why = "AUTO: " + std::to_string(m.n) + (m.spatial_storage ? " >= " : " < ") +
+                      std::to_string(kSpatialStorageMin) + " particles";
+      break;
+  }
   m.force_tolerance = spec::or_default(nu, "force_tolerance");
   m.skin = spec::or_default(nu, "skin_rel") * m.d_mean;
   m.f_ref = reference_force(m);
@@ -365,6 +383,7 @@ State make_state(const Model& m) {
   for (auto* v : {&s.a1, &s.a2, &s.v1, &s.v2, &s.xs, &s.vs}) v->assign(n, Vec3::Zero());
   s.flow.liquid_height = m.liquid_height0;
   s.flow.pressure = m.flow.dp;
+  init_storage(m, s);
   reserve_lists(m, s);
   return s;
 }

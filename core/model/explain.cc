@@ -152,6 +152,8 @@ std::string explain_scene(const v1::Scene& scene, const RunOptions& opts) {
     << ", at most cores / jobs running at once = " << job_threads(1 << 20, opts) << " here"
     << (threads < m.threads ? ": capped, no oversubscription" : "")
     << "); results are bit-identical for any count\n";
+  o << "particle storage: " << (m.spatial_storage ? "spatial, re-sorted at list builds" : "by id")
+    << " (" << m.storage_why << "); results are bit-identical in either order\n";
   o << "lists: skin " << m.skin << " m; near reach a_i + a_j + " << m.near_gap << " m";
   if (m.on.dipole) o << "; dipole reach a_i + a_j + " << m.far_gap << " m";
   o << "\n";

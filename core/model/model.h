@@ -168,6 +168,10 @@ struct Model {
   double tau_p = 0;          // particle response time rho_s d^2/(18 eta) [s]
   bool allow_unstable = false;
   int threads = 1;
+  // the state is re-sorted into the near list's spatial order at list builds
+  // (core/step/particle_order.h); the results are the same either way
+  bool spatial_storage = false;
+  std::string storage_why;  // what chose it (numerics.particle_storage), for --explain
 
   // intervals [steps] (paper 3.2)
   int every_neighbor = 1, every_moment = 1, every_analysis = 1, every_flow = 1;

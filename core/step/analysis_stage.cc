@@ -9,6 +9,7 @@
 #include "core/filtration/porosity.h"
 #include "core/filtration/tortuosity.h"
 #include "core/model/time_scales.h"
+#include "core/step/particle_order.h"
 #include "core/step/step.h"
 
 namespace magfilt {
@@ -28,12 +29,12 @@ double carrier_speed(const Model& m, const FlowState& f) {
 
 // measured tortuosity for kozeny-carman (process.measured_tortuosity): re-measured each
 // time the cake has grown by one mean diameter (the voxel grid costs ~1e2 steps).
-void update_measured_tortuosity(const Model& m, State& s) {
+void update_measured_tortuosity(const Model& m, State& s, std::span<const Vec3> x) {
   FlowState& f = s.flow;
   f.tortuosity_used = m.flow.tortuosity;
   if (!m.flow.measured_tortuosity) return;
   if (f.cake_height >= 3 * m.d_mean && f.cake_height >= f.tortuosity_at_height + m.d_mean) {
-    const filtration::TortuosityInput in{s.x, m.radius, s.in_cake, m.lx, m.ly, 0.0, f.cake_height};
+    const filtration::TortuosityInput in{x, m.radius, s.in_cake, m.lx, m.ly, 0.0, f.cake_height};
     const auto t = filtration::tortuosity(in, {}, f.tortuosity_scratch);
     f.tortuosity_at_height = f.cake_height;
     if (t.ok()) f.tortuosity_geometric = t.tau;
@@ -44,6 +45,8 @@ void update_measured_tortuosity(const Model& m, State& s) {
 
 }  // namespace
 
+// the particles are read by id (particle_order.h): the sums run in the same order for any
+// storage order, and in_cake is by id.
 void analysis_stage(const Model& m, State& s) {
   FlowState& f = s.flow;
   const int n = m.n;
@@ -54,11 +57,12 @@ void analysis_stage(const Model& m, State& s) {
   // cake: particles connected to the medium through contacts (a surface gap of at most
   // 2 % of d, since the near list carries a skin), moving slower than half the speed at
   // which the liquid carries suspended particles (cake.h).
+  const std::span<const Vec3> x = positions_by_id(s);
   filtration::CakeInput in;
-  in.x = s.x;
-  in.v = s.v;
+  in.x = x;
+  in.v = velocities_by_id(s);
   in.r = m.radius;
-  in.contacts = {s.near.offset, s.near.j, s.slot_id};
+  in.contacts = {s.near.offset, s.near.j, slot_particle_ids(s)};
   in.lx = m.lx;
   in.ly = m.ly;
   filtration::CakeParams p;
@@ -84,7 +88,7 @@ void analysis_stage(const Model& m, State& s) {
     f.porosity_profile.assign(layers, 1.0);
     s.sauter_profile.assign(layers, 0.0);
   }
-  for (int i = 0; i < n; ++i) s.z_scratch[i] = s.x[i].z();
+  for (int i = 0; i < n; ++i) s.z_scratch[i] = x[i].z();
   const filtration::SphereSet set{s.z_scratch, m.radius, s.in_cake};
   const filtration::Slabs slabs{0.0, f.profile_dz, layers};
   filtration::porosity_profile(set, m.lx, m.ly, slabs, {f.porosity_profile, s.sauter_profile, {}});
@@ -92,7 +96,7 @@ void analysis_stage(const Model& m, State& s) {
     if (k * f.profile_dz >= c.height) f.porosity_profile[k] = 1.0;
 
   // cake resistance from the profile (kozeny-carman per layer, in series)
-  update_measured_tortuosity(m, s);
+  update_measured_tortuosity(m, s, x);
   if (m.on.flow && c.count > 0) {
     filtration::ResistanceParams rp;
     rp.kc.k0 = m.flow.k0;

@@ -5,6 +5,7 @@
 
 #include <cstring>
 #include <type_traits>
+#include <utility>
 
 namespace magfilt {
 
@@ -209,6 +210,7 @@ std::string save_checkpoint(const Model& m, const State& s, const RunProgress& r
   write_list(w, s.far);
   w.vec(s.x_at_build), w.vec(s.x_at_far_build), w.vec(s.wrap_sx), w.vec(s.wrap_sy);
   w.vec(s.slot_id);
+  w.vec(s.id);  // the storage order (particle_order.h)
   w.vec(s.f_far);
   // flow and cake
   const FlowState& f = s.flow;
@@ -285,6 +287,7 @@ void restore_checkpoint(const Model& m, std::string_view b, State& s, RunProgres
   r.vec_any(s.x_at_build, "x_at_build"), r.vec_any(s.x_at_far_build, "x_at_far_build");
   r.vec_any(s.wrap_sx, "wrap_sx"), r.vec_any(s.wrap_sy, "wrap_sy");
   r.vec_any(s.slot_id, "slot_id");
+  r.vec_any(s.id, "storage order");
   r.vec_fixed(s.f_far, "f_far");
   FlowState& f = s.flow;
   for (double* x :
@@ -317,22 +320,41 @@ void restore_checkpoint(const Model& m, std::string_view b, State& s, RunProgres
     check(id >= 0 && id < n && !seen[id], "slot_id");
     seen[id] = 1;
   }
+  check(static_cast<int>(s.id.size()) == n, "storage order");
+  std::fill(seen.begin(), seen.end(), 0);
+  for (int id : s.id) {
+    check(id >= 0 && id < n && !seen[id], "storage order");
+    seen[id] = 1;
+  }
   check(s.in_cake.empty() || static_cast<int>(s.in_cake.size()) == n, "in_cake");
   check(s.sauter_profile.size() == f.porosity_profile.size(), "sauter_profile");
   check(p.sample_v.size() == p.sample_t.size() && p.sample_p.size() == p.sample_t.size(),
         "samples");
   check(p.snapshot_seq >= 0 && p.snapshot_step <= s.step, "snapshot progress");
 
-  // the per-slot constants and scratch build_near_list sets beside the list (near_list.cc)
+  // the constants in the storage order, and the per-slot constants and scratch
+  // build_near_list sets beside the list (near_list.cc)
+  ParticleProps& pp = s.props;
+  for (auto [to, from] : {std::pair{&pp.radius, &m.radius},
+                          {&pp.mass, &m.mass},
+                          {&pp.inv_mass, &m.inv_mass},
+                          {&pp.inv_inertia, &m.inv_inertia},
+                          {&pp.drag_coef, &m.drag_coef},
+                          {&pp.moment, &m.moment}}) {
+    to->resize(from->size());
+    for (size_t i = 0; i < from->size(); ++i) (*to)[i] = (*from)[s.id[i]];
+  }
+  s.index_of.resize(n);
+  for (int i = 0; i < n; ++i) s.index_of[s.id[i]] = i;
   s.slot_of.resize(n);
   for (int q = 0; q < n; ++q) s.slot_of[s.slot_id[q]] = q;
   PairScratch& w = s.pair;
   w.hot.resize(n);
   for (int q = 0; q < n; ++q) {
-    const int id = s.slot_id[q];
-    w.hot[q].x = s.x_at_build.empty() ? s.x[id] : s.x_at_build[id];
-    w.hot[q].a = m.radius[id];
-    w.hot[q].mass = m.mass.empty() ? 0.0 : m.mass[id];
+    const int i = s.slot_id[q];
+    w.hot[q].x = s.x_at_build.empty() ? s.x[i] : s.x_at_build[i];
+    w.hot[q].a = pp.radius[i];
+    w.hot[q].mass = pp.mass.empty() ? 0.0 : pp.mass[i];
   }
   if (m.threads > 1) {
     w.ef.resize(s.near.j.size());

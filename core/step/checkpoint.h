@@ -26,7 +26,7 @@ namespace magfilt {
 
 // 2: the run loop's snapshot progress (RunProgress::snapshot_seq, next_snapshot,
 // snapshot_step) follows the sample columns.
-constexpr uint32_t kCheckpointVersion = 2;
+constexpr uint32_t kCheckpointVersion = 3;
 
 class CheckpointError : public std::runtime_error {
  public:

@@ -30,10 +30,10 @@ namespace {
 // same soft-sphere law as between particles (paper 3.2), wall at rest, m* = m_i, R* = a_i.
 inline void wall_contact(const Model& m, State& s, int i, double overlap, const Vec3& n, Vec3* xi,
                          double dt, bool commit, Vec3& fi, Vec3& ti, double& max_overlap) {
-  const double a = m.radius[i];
+  const double a = s.props.radius[i];
   Vec3 v_rel = s.v[i];
   if (m.on.rotation) v_rel += s.omega[i].cross(-a * n);
-  const laws::ContactKinematics k{overlap, n, v_rel, m.mass[i], a};
+  const laws::ContactKinematics k{overlap, n, v_rel, s.props.mass[i], a};
   const double fn = laws::normal_force(m.contact, k);
   fi += fn * n;
   // tangential history exists only with friction (xi null without it)
@@ -68,7 +68,7 @@ struct BodyRange<std::tuple<T...>> {
     const double top = s.flow.liquid_height;
     for (int i = begin; i < end; ++i) {
       Vec3 ti = Vec3::Zero();
-      const double a = m.radius[i];
+      const double a = s.props.radius[i];
       const double z = s.x[i].z();
       Vec3* wall_xi = m.on.tangential ? &s.wall_hist[i] : nullptr;
       Vec3* top_xi = m.on.tangential ? &s.top_hist[i] : nullptr;

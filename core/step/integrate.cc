@@ -12,6 +12,7 @@
 #include "core/laws/contact.h"
 #include "core/step/force_stage.h"
 #include "core/step/parallel.h"
+#include "core/step/particle_order.h"
 
 namespace magfilt {
 
@@ -25,7 +26,7 @@ void step_beeman_linear(const Model& m, State& s, double k, double c);
 void linear_test_forces(const Model& m, State& s, double k, double c) {
   for (int i = 0; i < m.n; ++i) {
     s.f[i] = -k * s.x[i] - c * s.v[i];
-    if (m.on.drag) s.f[i] -= m.drag_coef[i] * s.v[i];
+    if (m.on.drag) s.f[i] -= s.props.drag_coef[i] * s.v[i];
   }
   if (m.on.rotation)
     for (int i = 0; i < m.n; ++i) s.torque[i].setZero();
@@ -59,27 +60,27 @@ void velocity_verlet(const Model& m, State& s, ThreadPool* pool, Eval&& eval) {
   const double h = 0.5 * m.dt;
   for_particles(pool, m.n, [&](int begin, int end) {
     for (int i = begin; i < end; ++i) {
-      s.v[i] += h * m.inv_mass[i] * s.f[i];
+      s.v[i] += h * s.props.inv_mass[i] * s.f[i];
       s.x[i] += m.dt * s.v[i];
     }
     if (m.on.rotation)
-      for (int i = begin; i < end; ++i) s.omega[i] += h * m.inv_inertia[i] * s.torque[i];
+      for (int i = begin; i < end; ++i) s.omega[i] += h * s.props.inv_inertia[i] * s.torque[i];
   });
   eval();
   for_particles(pool, m.n, [&](int begin, int end) {
     if (m.on.drag) {
       // v+ = v_h + (h/m)(F_other + c (u - v+)), with F_other + c u = f + c v_h
       for (int i = begin; i < end; ++i) {
-        const double c = m.drag_coef[i], g = h * m.inv_mass[i] * c;
+        const double c = s.props.drag_coef[i], g = h * s.props.inv_mass[i] * c;
         const Vec3 vh = s.v[i];
-        s.v[i] = (vh + h * m.inv_mass[i] * (s.f[i] + c * vh)) / (1 + g);
+        s.v[i] = (vh + h * s.props.inv_mass[i] * (s.f[i] + c * vh)) / (1 + g);
         s.f[i] -= c * (s.v[i] - vh);  // the drag at the new velocity
       }
     } else {
-      for (int i = begin; i < end; ++i) s.v[i] += h * m.inv_mass[i] * s.f[i];
+      for (int i = begin; i < end; ++i) s.v[i] += h * s.props.inv_mass[i] * s.f[i];
     }
     if (m.on.rotation)
-      for (int i = begin; i < end; ++i) s.omega[i] += h * m.inv_inertia[i] * s.torque[i];
+      for (int i = begin; i < end; ++i) s.omega[i] += h * s.props.inv_inertia[i] * s.torque[i];
   });
 }
 
@@ -88,10 +89,10 @@ template <class Eval>
 void euler(const Model& m, State& s, Eval&& eval) {
   for (int i = 0; i < m.n; ++i) {
     s.x[i] += m.dt * s.v[i];
-    s.v[i] += m.dt * m.inv_mass[i] * s.f[i];
+    s.v[i] += m.dt * s.props.inv_mass[i] * s.f[i];
   }
   if (m.on.rotation)
-    for (int i = 0; i < m.n; ++i) s.omega[i] += m.dt * m.inv_inertia[i] * s.torque[i];
+    for (int i = 0; i < m.n; ++i) s.omega[i] += m.dt * s.props.inv_inertia[i] * s.torque[i];
   eval();
 }
 
@@ -106,6 +107,7 @@ struct Probe {
     m.mass = m.inv_mass = m.radius = {1.0};
     m.on.drag = relaxation;
     m.drag_coef = {relaxation ? 1.0 : 0.0};
+    init_storage(m, s);
     for (auto* v : {&s.x, &s.v, &s.f, &s.a1, &s.a2, &s.v1, &s.v2, &s.xs, &s.vs})
       v->assign(1, Vec3::Zero());
     if (!relaxation) comp.push_back(&s.x[0].x());

@@ -40,7 +40,7 @@ void abm3(const Model& m, State& s, Eval&& eval) {
   const double dt = m.dt;
   // predict (AB)
   for (int i = 0; i < m.n; ++i) {
-    const Vec3 a0 = m.inv_mass[i] * s.f[i];
+    const Vec3 a0 = s.props.inv_mass[i] * s.f[i];
     s.xs[i] = s.x[i];
     s.vs[i] = s.v[i];
     s.x[i] += dt * (w.ab[0] * s.v[i] + w.ab[1] * s.v1[i] + w.ab[2] * s.v2[i]);
@@ -53,7 +53,7 @@ void abm3(const Model& m, State& s, Eval&& eval) {
   }
   if (m.on.rotation)
     for (int i = 0; i < m.n; ++i) {
-      const Vec3 al0 = m.inv_inertia[i] * s.torque[i];
+      const Vec3 al0 = s.props.inv_inertia[i] * s.torque[i];
       s.ws[i] = s.omega[i];
       s.omega[i] += dt * (w.ab[0] * al0 + w.ab[1] * s.aw1[i] + w.ab[2] * s.aw2[i]);
       s.aw2[i] = s.aw1[i];
@@ -63,15 +63,15 @@ void abm3(const Model& m, State& s, Eval&& eval) {
   eval(false);
   // correct (AM): f_n is now in slot 1 of the history, f_{n-1} in slot 2
   for (int i = 0; i < m.n; ++i) {
-    const Vec3 ap = m.inv_mass[i] * s.f[i];
+    const Vec3 ap = s.props.inv_mass[i] * s.f[i];
     const Vec3 vp = s.v[i];
     s.x[i] = s.xs[i] + dt * (w.am[0] * vp + w.am[1] * s.v1[i] + w.am[2] * s.v2[i]);
     s.v[i] = s.vs[i] + dt * (w.am[0] * ap + w.am[1] * s.a1[i] + w.am[2] * s.a2[i]);
   }
   if (m.on.rotation)
     for (int i = 0; i < m.n; ++i)
-      s.omega[i] = s.ws[i] + dt * (w.am[0] * m.inv_inertia[i] * s.torque[i] + w.am[1] * s.aw1[i] +
-                                   w.am[2] * s.aw2[i]);
+      s.omega[i] = s.ws[i] + dt * (w.am[0] * s.props.inv_inertia[i] * s.torque[i] +
+                                   w.am[1] * s.aw1[i] + w.am[2] * s.aw2[i]);
   // evaluate at the corrected state
   eval(true);
   ++s.history_steps;
@@ -86,7 +86,7 @@ void beeman(const Model& m, State& s, Eval&& eval) {
   const double dt = m.dt;
   const bool first = s.history_steps == 0;
   for (int i = 0; i < m.n; ++i) {
-    const Vec3 a0 = m.inv_mass[i] * s.f[i];
+    const Vec3 a0 = s.props.inv_mass[i] * s.f[i];
     const Vec3 am1 = first ? a0 : s.a1[i];
     s.vs[i] = s.v[i];
     s.x[i] += dt * s.v[i] + (dt * dt / 6.0) * (4.0 * a0 - am1);
@@ -96,7 +96,7 @@ void beeman(const Model& m, State& s, Eval&& eval) {
   }
   if (m.on.rotation)
     for (int i = 0; i < m.n; ++i) {
-      const Vec3 al0 = m.inv_inertia[i] * s.torque[i];
+      const Vec3 al0 = s.props.inv_inertia[i] * s.torque[i];
       const Vec3 alm1 = first ? al0 : s.aw1[i];
       s.ws[i] = s.omega[i];
       s.omega[i] += (dt / 2.0) * (3.0 * al0 - alm1);
@@ -105,11 +105,11 @@ void beeman(const Model& m, State& s, Eval&& eval) {
     }
   eval(true);
   for (int i = 0; i < m.n; ++i)
-    s.v[i] = s.vs[i] + (dt / 6.0) * (2.0 * m.inv_mass[i] * s.f[i] + 5.0 * s.a1[i] - s.a2[i]);
+    s.v[i] = s.vs[i] + (dt / 6.0) * (2.0 * s.props.inv_mass[i] * s.f[i] + 5.0 * s.a1[i] - s.a2[i]);
   if (m.on.rotation)
     for (int i = 0; i < m.n; ++i)
-      s.omega[i] =
-          s.ws[i] + (dt / 6.0) * (2.0 * m.inv_inertia[i] * s.torque[i] + 5.0 * s.aw1[i] - s.aw2[i]);
+      s.omega[i] = s.ws[i] + (dt / 6.0) * (2.0 * s.props.inv_inertia[i] * s.torque[i] +
+                                           5.0 * s.aw1[i] - s.aw2[i]);
   ++s.history_steps;
 }
 

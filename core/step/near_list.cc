@@ -1,13 +1,15 @@
 // near_list.cc: the half near list in spatial order (neighbor.h build_near_list).
-// particles are counting-sorted by cell (O(N)), the list holds each pair image once, and
-// one tangential spring per contact is carried over by the particles' ids, also when
-// the spatial order, the row owning the pair, or a periodic wrap changed.
+// particles are counting-sorted by cell (O(N)), ids increasing within a cell, the list
+// holds each pair image once, and one tangential spring per contact is carried over by the
+// particles' ids, also when the spatial order, the storage order (particle_order.h), the
+// row owning the pair, or a periodic wrap changed.
 #include <algorithm>
 #include <cmath>
 
 #include "core/step/cell_grid.h"
 #include "core/step/neighbor.h"
 #include "core/step/parallel.h"
+#include "core/step/particle_order.h"
 
 namespace magfilt {
 
@@ -40,13 +42,13 @@ void collect_springs(const Model& m, State& s) {
     for (int p = 0; p < n; ++p)
       for (int k = L.offset[p]; k < L.offset[p + 1]; ++k) {
         if (L.hist[k].isZero(0.0)) continue;
-        const int a = s.slot_id[p], b = s.slot_id[L.j[k]];
+        const int a = s.slot_id[p], b = s.slot_id[L.j[k]];  // storage indices
         int sx = L.sx[k], sy = L.sy[k];
         if (wrapped) {
           sx += s.wrap_sx[b] - s.wrap_sx[a];
           sy += s.wrap_sy[b] - s.wrap_sy[a];
         }
-        f(canonical(a, b, sx, sy), L.hist[k]);
+        f(canonical(s.id[a], s.id[b], sx, sy), L.hist[k]);
       }
   };
   each([&](const Canon& c, const Vec3&) { ++s.carry_off[c.lo + 1]; });
@@ -78,14 +80,15 @@ Vec3 carried_spring(const State& s, int a, int b, int sx, int sy) {
 
 }  // namespace
 
-void build_near_list(const Model& m, State& s, ThreadPool* pool) {
+void build_near_list(const Model& m, State& s, ThreadPool* pool, bool resort) {
   const int n = m.n;
   PairList& L = s.near;
   PairScratch& w = s.pair;
   const bool history = m.on.tangential;
   if (history) collect_springs(m, s);
 
-  // spatial order: counting sort by cell (ids increasing within a cell)
+  // spatial order: counting sort by cell, then ids increasing within a cell (the storage
+  // order within a cell is the id order unless the state was re-sorted since)
   const double reach = 2 * detail::max_radius(m) + m.near_gap + m.skin;
   L.cutoff = reach;
   const detail::Grid g = detail::make_grid(m, s, reach);
@@ -102,17 +105,27 @@ void build_near_list(const Model& m, State& s, ThreadPool* pool) {
   s.cell_head.resize(ncell);
   std::copy(s.cell_start.begin(), s.cell_start.end() - 1, s.cell_head.begin());
   s.slot_id.resize(n);
-  for (int id = 0; id < n; ++id) s.slot_id[s.cell_head[s.cell_next[id]]++] = id;
+  for (int i = 0; i < n; ++i) s.slot_id[s.cell_head[s.cell_next[i]]++] = i;
+  for (int c = 0; c < ncell; ++c)  // cells hold a few particles: insertion sort by id
+    for (int a = s.cell_start[c] + 1; a < s.cell_start[c + 1]; ++a)
+      for (int b = a; b > s.cell_start[c] && s.id[s.slot_id[b]] < s.id[s.slot_id[b - 1]]; --b)
+        std::swap(s.slot_id[b], s.slot_id[b - 1]);
+  // the state re-sorted into this order: slot p is storage index p
+  if (resort) {
+    permute_storage(s, s.slot_id);
+    for (int p = 0; p < n; ++p) s.slot_id[p] = p;
+  }
   s.slot_of.resize(n);
   for (int p = 0; p < n; ++p) s.slot_of[s.slot_id[p]] = p;
 
   // slots: the constants by slot, and the positions of this build
   w.hot.resize(n);
+  const ParticleProps& pp = s.props;
   for (int p = 0; p < n; ++p) {
-    const int id = s.slot_id[p];
-    w.hot[p].x = s.x[id];
-    w.hot[p].a = m.radius[id];
-    w.hot[p].mass = m.mass.empty() ? 0.0 : m.mass[id];
+    const int i = s.slot_id[p];
+    w.hot[p].x = s.x[i];
+    w.hot[p].a = pp.radius[i];
+    w.hot[p].mass = pp.mass.empty() ? 0.0 : pp.mass[i];
   }
 
   // entries: partners q > p in the stencil cells (cells hold contiguous slots), or p's
@@ -212,7 +225,8 @@ void build_near_list(const Model& m, State& s, ThreadPool* pool) {
     auto springs = [&](int, int begin, int end) {
       for (int p = begin; p < end; ++p)
         for (int k = L.offset[p]; k < L.offset[p + 1]; ++k)
-          L.hist[k] = carried_spring(s, s.slot_id[p], s.slot_id[L.j[k]], L.sx[k], L.sy[k]);
+          L.hist[k] =
+              carried_spring(s, s.id[s.slot_id[p]], s.id[s.slot_id[L.j[k]]], L.sx[k], L.sy[k]);
     };
     if (chunks > 1)
       pool->for_chunks(n, springs);
@@ -227,7 +241,7 @@ Vec3 contact_spring(const State& s, int i, int j) {
   if (L.hist.empty()) return Vec3::Zero();
   for (int p = 0; p + 1 < static_cast<int>(L.offset.size()); ++p)
     for (int k = L.offset[p]; k < L.offset[p + 1]; ++k) {
-      const int a = s.slot_id[p], b = s.slot_id[L.j[k]];
+      const int a = s.id[s.slot_id[p]], b = s.id[s.slot_id[L.j[k]]];
       if (a == i && b == j) return L.hist[k];
       if (a == j && b == i) return -L.hist[k];
     }

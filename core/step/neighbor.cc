@@ -32,9 +32,10 @@ void wrap_positions(const Model& m, State& s) {
 
 namespace {
 
-// entry order within one particle's list: by (j, sx, sy), independent of the cell layout.
-inline bool key_less(const PairList& l, int a, int b) {
-  if (l.j[a] != l.j[b]) return l.j[a] < l.j[b];
+// entry order within one particle's list: by (id of j, sx, sy), independent of the cell
+// layout and of the storage order.
+inline bool key_less(const State& s, const PairList& l, int a, int b) {
+  if (l.j[a] != l.j[b]) return s.id[l.j[a]] < s.id[l.j[b]];
   if (l.sx[a] != l.sx[b]) return l.sx[a] < l.sx[b];
   return l.sy[a] < l.sy[b];
 }
@@ -69,13 +70,13 @@ void build_pair_list(const Model& m, State& s, PairList& list, double extra) {
     int ix, iy, iz;
     g.cell_of(s.x[i], ix, iy, iz);
     const Vec3 xi = s.x[i];
-    const double ri = m.radius[i] + extra + m.skin;
+    const double ri = s.props.radius[i] + extra + m.skin;
     const int begin = list.size();
     g.for_each_stencil_cell(ix, iy, iz, [&](int c, int shx, int shy) {
       const Vec3 shift(shx * m.lx, shy * m.ly, 0.0);
       for (int j = s.cell_head[c]; j >= 0; j = s.cell_next[j]) {
         if (j == i && shx == 0 && shy == 0) continue;
-        const double rc = ri + m.radius[j];
+        const double rc = ri + s.props.radius[j];
         if ((xi - s.x[j] - shift).squaredNorm() >= rc * rc) continue;
         list.j.push_back(j);
         list.sx.push_back(static_cast<int8_t>(shx));
@@ -85,7 +86,7 @@ void build_pair_list(const Model& m, State& s, PairList& list, double extra) {
     // fixed order within i (insertion sort in place: lists per particle are short)
     const int end = list.size();
     for (int a = begin + 1; a < end; ++a) {
-      for (int b = a; b > begin && key_less(list, b, b - 1); --b) {
+      for (int b = a; b > begin && key_less(s, list, b, b - 1); --b) {
         std::swap(list.j[b], list.j[b - 1]);
         std::swap(list.sx[b], list.sx[b - 1]);
         std::swap(list.sy[b], list.sy[b - 1]);
@@ -170,19 +171,23 @@ bool lists_need_rebuild(const Model& m, const State& s) {
 
 void rebuild_lists(const Model& m, State& s, ThreadPool* pool) {
   wrap_positions(m, s);
-  build_near_list(m, s, pool);
+  const int n = m.n;
+  const bool wrapped = static_cast<int>(s.wrap_sx.size()) == n;
+  // the far list holds while no particle moved more than (skin + far_skin_extra)/2 since
+  // its build; checked here, at a near rebuild, with the near skin to spare
+  bool due = false;
   if (m.on.dipole) {
-    // the far list holds while no particle moved more than (skin + far_skin_extra)/2
-    // since its build; checked here, at a near rebuild, with the near skin to spare
-    const int n = m.n;
     const double lim = 0.5 * m.far_skin_extra;
-    bool due = s.far.builds == 0 || static_cast<int>(s.x_at_far_build.size()) != n || !(lim > 0);
-    const bool wrapped = static_cast<int>(s.wrap_sx.size()) == n;
+    due = s.far.builds == 0 || static_cast<int>(s.x_at_far_build.size()) != n || !(lim > 0);
     for (int i = 0; i < n && !due; ++i) {
       Vec3 x0 = s.x_at_far_build[i];
       if (wrapped) x0 -= Vec3(s.wrap_sx[i] * m.lx, s.wrap_sy[i] * m.ly, 0.0);
       due = (s.x[i] - x0).squaredNorm() > lim * lim;
     }
+  }
+  // a re-sort invalidates the far list's indices: only when it is rebuilt anyway
+  build_near_list(m, s, pool, m.spatial_storage && (!m.on.dipole || due));
+  if (m.on.dipole) {
     if (due) {
       build_pair_list(m, s, s.far, m.far_gap + m.far_skin_extra);
       s.x_at_far_build = s.x;

@@ -14,17 +14,18 @@ class ThreadPool;
 // each particle (s.wrap_sx, s.wrap_sy) for the history carry-over of the next build.
 void wrap_positions(const Model& m, State& s);
 
-// builds the FULL list `list` (rows and entries are particle ids, both directions) with
-// every pair whose centre distance is below reach(i, j) + skin, where reach = a_i + a_j
-// + extra. entries of each i are sorted by (j, sx, sy). the far (dipole) list.
+// builds the FULL list `list` (rows and entries are storage indices, both directions)
+// with every pair whose centre distance is below reach(i, j) + skin, where reach = a_i +
+// a_j + extra. entries of each i are sorted by (id of j, sx, sy). the far (dipole) list.
 void build_pair_list(const Model& m, State& s, PairList& list, double extra);
 
 // builds the HALF near list s.near (state.h) in the spatial order of the cells (s.slot_id)
 // with reach a_i + a_j + m.near_gap + skin. keeps one tangential spring per contact that
 // stays in the list (it survives rebuilds, re-sorts and periodic wraps). no allocation
 // after reserve_lists() and, with a pool, the first build. the rows' search and the
-// springs run on the pool; the list is the same for any thread count.
-void build_near_list(const Model& m, State& s, ThreadPool* pool = nullptr);
+// springs run on the pool; the list is the same for any thread count. resort: the state
+// is re-sorted into the list's spatial order first (particle_order.h), slot == index.
+void build_near_list(const Model& m, State& s, ThreadPool* pool = nullptr, bool resort = false);
 
 // the tangential spring of the contact of particles (ids) i and j, seen from i (zero when
 // they are not in contact); for tests and diagnostics, O(list size).
@@ -38,7 +39,9 @@ bool lists_need_rebuild(const Model& m, const State& s);
 // that no later build allocates. called once by make_state().
 void reserve_lists(const Model& m, State& s);
 
-// rebuilds every list the model uses and records the build positions.
+// rebuilds every list the model uses and records the build positions. with
+// Model::spatial_storage the state is re-sorted into the near list's order first when the
+// far list is rebuilt too (or there is none).
 void rebuild_lists(const Model& m, State& s, ThreadPool* pool = nullptr);
 
 }  // namespace magfilt

@@ -109,8 +109,9 @@ void reduce_pairs(const Model& m, State& s, int begin, int end) {
   const PairList& L = s.near;
   const PairScratch& w = s.pair;
   const bool torque = m.on.rotation && m.on.tangential;
-  // by particle id: each thread writes a contiguous range of s.f and s.torque (in slot
-  // order the ids are scattered, and two threads would share their cache lines)
+  // by storage index: each thread writes a contiguous range of s.f and s.torque (in slot
+  // order the indices are scattered unless the storage is spatial, and two threads would
+  // share their cache lines)
   for (int id = begin; id < end; ++id) {
     const int q = s.slot_of[id];
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();

@@ -100,13 +100,31 @@ struct FlowState {
   std::vector<double> porosity_profile;
 };
 
+// the per-particle constants of Model (radius, mass, ...), in the state's storage order.
+struct ParticleProps {
+  std::vector<double> radius, mass, inv_mass, inv_inertia, drag_coef, moment;
+};
+
 // movable, not copyable: a run has one state (threads are the caller's, step.h).
+//
+// storage order: every per-particle array of the state (x, v, ..., props, the far list's
+// rows and entries) is indexed by a storage index i, which holds particle id[i]. with
+// Model::spatial_storage the state is re-sorted into the spatial order of the near list
+// at list builds (particle_order.h), so the pair loop, the integrator and the threads'
+// shares walk memory in order; else i == id. the order is invisible in the results:
+// every sum over particles runs in an order that depends on the ids only (the near list's
+// slots by (cell, id), far-list entries by id, analysis and output by id), so a run gives
+// the same bits in either storage order. Model's per-particle tables stay by id.
 struct State {
   State() = default;
   State(const State&) = delete;
   State& operator=(const State&) = delete;
   State(State&&) = default;
   State& operator=(State&&) = default;
+
+  // storage index -> particle id, and its inverse (particle id -> storage index)
+  std::vector<int> id, index_of;
+  ParticleProps props;
 
   // hot: positions, velocities, forces (and rotation when on)
   std::vector<Vec3> x, v, f;
@@ -128,12 +146,12 @@ struct State {
   std::vector<Vec3> x_at_build, x_at_far_build;
   std::vector<int> cell_head, cell_next;  // cell-list scratch
   std::vector<int> wrap_sx, wrap_sy;      // box lengths each particle moved by at the last wrap
-  // spatial order of the near list (cell order at the last build): slot -> particle id.
-  // ids, and every per-particle array of the state, keep the scene's order.
+  // spatial order of the near list (cells, particle ids increasing within a cell, at the
+  // last build): slot -> storage index; the identity right after a spatial re-sort.
   std::vector<int> slot_id;
-  std::vector<int> slot_of;     // its inverse: particle id -> slot
+  std::vector<int> slot_of;     // its inverse: storage index -> slot
   std::vector<int> cell_start;  // slots of each cell (cell order), cells + 1
-  std::vector<int> carry_off;   // history carry-over: old contacts by lower id (n + 1)
+  std::vector<int> carry_off;   // history carry-over: old contacts by lower particle id (n + 1)
   std::vector<int> carry_j;     //   the other id, its shift, the spring seen from the lower id
   std::vector<int8_t> carry_sx, carry_sy;
   std::vector<Vec3> carry_h;
@@ -151,10 +169,16 @@ struct State {
 
   FlowState flow;
 
-  // cake analysis scratch (sized once)
+  // cake analysis scratch (sized once). the analysis reads the particles by id
+  // (particle_order.h by_id), and in_cake is by particle id.
   filtration::CakeScratch cake_scratch;
   std::vector<uint8_t> in_cake;
   std::vector<double> z_scratch, sauter_profile;
+  std::vector<Vec3> x_by_id, v_by_id;  // copies by id when the storage order is spatial
+  std::vector<int> slot_pid;           // slot -> particle id (the cake's contact graph)
+  std::vector<Vec3> permute_scratch;   // one array's old values during a re-sort
+  std::vector<double> permute_scalar;
+  std::vector<int> permute_int;
 
   // diagnostics
   double max_overlap_rel = 0;  // largest overlap / smaller diameter at the last force call

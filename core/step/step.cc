@@ -6,11 +6,13 @@
 
 namespace magfilt {
 
+// summed by particle id (the same bits in any storage order)
 double kinetic_energy(const Model& m, const State& s) {
   double e = 0;
-  for (int i = 0; i < m.n; ++i) e += 0.5 * m.mass[i] * s.v[i].squaredNorm();
+  for (int id = 0; id < m.n; ++id) e += 0.5 * m.mass[id] * s.v[s.index_of[id]].squaredNorm();
   if (m.on.rotation)
-    for (int i = 0; i < m.n; ++i) e += 0.5 / m.inv_inertia[i] * s.omega[i].squaredNorm();
+    for (int id = 0; id < m.n; ++id)
+      e += 0.5 / m.inv_inertia[id] * s.omega[s.index_of[id]].squaredNorm();
   return e;
 }
 
@@ -23,8 +25,8 @@ void update_moments(const Model& m, State& s) {
   opt.max_iterations = m.mag.mutual_max_iter;
   opt.cutoff = m.dipole_cutoff;
   opt.warm_start = s.step > 0;
-  s.mutual = laws::solve_mutual_moments(s.x, m.mass, m.mag.h0 * m.mag.dir, m.mag.law, csr, opt, s.m,
-                                        s.h_scratch);
+  s.mutual = laws::solve_mutual_moments(s.x, s.props.mass, m.mag.h0 * m.mag.dir, m.mag.law, csr,
+                                        opt, s.m, s.h_scratch);
 }
 
 void initialize(const Model& m, State& s, ThreadPool* pool) {

@@ -11,8 +11,8 @@ struct GravityBuoyancy {
   static constexpr const char* kName = "gravity_buoyancy";
   static constexpr const char* kSource = "paper eq. 2";
   static bool active(const Model& m) { return m.on.gravity; }
-  static Vec3 force(const Model& m, const State&, int i) {
-    return laws::gravity_buoyancy(m.mass[i], m.rho_s, m.rho_l, m.gravity);
+  static Vec3 force(const Model& m, const State& s, int i) {
+    return laws::gravity_buoyancy(s.props.mass[i], m.rho_s, m.rho_l, m.gravity);
   }
 };
 

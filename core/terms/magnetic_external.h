@@ -14,8 +14,8 @@ struct MagneticExternal {
   static constexpr const char* kName = "magnetic_external";
   static constexpr const char* kSource = "paper eq. 4 (F = |m| grad|B|)";
   static bool active(const Model& m) { return m.on.magnetic_external; }
-  static Vec3 force(const Model& m, const State&, int i) {
-    return laws::magnetic_external(m.moment[i], Vec3(0, 0, m.mag.grad_b));
+  static Vec3 force(const Model& m, const State& s, int i) {
+    return laws::magnetic_external(s.props.moment[i], Vec3(0, 0, m.mag.grad_b));
   }
 };
 

@@ -13,7 +13,7 @@ struct StokesDrag {
   static constexpr const char* kSource = "paper eq. 3; fluid velocity u/eps in the cake";
   static bool active(const Model& m) { return m.on.drag; }
   static Vec3 force(const Model& m, const State& s, int i) {
-    return laws::stokes_drag(m.drag_coef[i], fluid_velocity(m, s.flow, s.x[i].z()), s.v[i]);
+    return laws::stokes_drag(s.props.drag_coef[i], fluid_velocity(m, s.flow, s.x[i].z()), s.v[i]);
   }
 };
 

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "core/step/integrate.h"
+#include "core/step/particle_order.h"
 #include "tests/core/validation_record.h"
 
 namespace magfilt {
@@ -32,6 +33,7 @@ struct Osc {
     m.drag_coef = {drag ? 1.0 : 0.0};
     for (auto* v : {&s.x, &s.v, &s.f, &s.a1, &s.a2, &s.v1, &s.v2, &s.xs, &s.vs})
       v->assign(1, Vec3::Zero());
+    init_storage(m, s);
   }
 };
 

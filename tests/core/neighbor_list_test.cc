@@ -11,6 +11,7 @@
 
 #include "core/model/placement.h"
 #include "core/step/neighbor.h"
+#include "core/step/particle_order.h"
 
 namespace magfilt {
 namespace {
@@ -39,6 +40,7 @@ State random_state(const Model& m, double h, Rng& rng) {
   State s;
   s.x.resize(m.n);
   for (auto& p : s.x) p = Vec3(m.lx * rng.uniform(), m.ly * rng.uniform(), h * rng.uniform());
+  init_storage(m, s);
   return s;
 }
 
