@@ -5,7 +5,8 @@
 # N is the same suspension). each N runs three times: --explain (compile with the
 # placement), 1 step (set-up: placement, lists, output files) and
 # K + 1 steps; the difference over N K is the cost of a particle-step in the first K steps
-# (the falling suspension: the same physical state at every N). peak RSS from GNU time.
+# (the falling suspension: the same physical state at every N), with the state stored in
+# cell order and by id (identical results, checked). peak RSS (spatial) from GNU time.
 # usage: bench/scaling.sh [BUILD_DIR] [N...]      (default: build 1000 10000 100000 1000000)
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -17,7 +18,7 @@ sim=$(cd "$build" && pwd)/bin/magfilt-sim
 work=$(mktemp -d /tmp/magfilt-scaling.XXXXXX)
 echo "# magfilt $(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo '?'); work dir $work"
 echo "# reproduce: bench/scaling.sh $build ${sizes[*]}"
-echo "| N | steps K | compile + placement cpu s | set-up s (1 step, cpu) | cpu s (K + 1 steps) | us per particle-step | peak RSS MB | bytes per particle | load (1 min) |"
+echo "| N | steps K | compile + placement cpu s | set-up s (1 step, cpu) | cpu s (K + 1 steps), spatial / by id | us per particle-step, spatial / by id | peak RSS MB | bytes per particle | load (1 min) |"
 echo "|---|---|---|---|---|---|---|---|---|"
 for n in "${sizes[@]}"; do
   k=$(( 20000000 / n )); (( k >= 200 )) || k=200
@@ -36,12 +37,20 @@ PY
   load=$(cut -d' ' -f1 /proc/loadavg)
   /usr/bin/time -f "%e %U %S %M" -o "$work/tc" "$sim" "$work/n$n.json" --explain > /dev/null 2>&1
   /usr/bin/time -f "%e %U %S %M" -o "$work/t1" "$sim" "$work/n$n.json" --out "$work/o1" --set stop.max_steps=1 > /dev/null 2>&1
-  /usr/bin/time -f "%e %U %S %M" -o "$work/tk" "$sim" "$work/n$n.json" --out "$work/ok" --set stop.max_steps=$((k + 1)) > /dev/null 2>&1
+  # the state re-sorted into cell order (numerics.particle_storage SPATIAL) and by id, one
+  # after the other: the same run, bit for bit, in two memory layouts
+  for order in SPATIAL BY_ID; do
+    /usr/bin/time -f "%e %U %S %M" -o "$work/tk$order" "$sim" "$work/n$n.json" --out "$work/ok$order" \
+      --set stop.max_steps=$((k + 1)) --set numerics.particle_storage=STORAGE_$order > /dev/null 2>&1
+  done
+  cmp -s "$work/okSPATIAL/particles.csv" "$work/okBY_ID/particles.csv" ||
+    { echo "the two storage orders gave different particles: the comparison is void" >&2; exit 1; }
   read -r wc uc sc mc < "$work/tc"
   read -r w1 u1 s1 m1 < "$work/t1"
-  read -r wk uk sk mk < "$work/tk"
+  read -r wk uk sk mk < "$work/tkSPATIAL"
+  read -r wb ub sb mb < "$work/tkBY_ID"
   python3 -c "
 n, k = $n, $k
-c1, ck = $u1 + $s1, $uk + $sk
-print('| %d | %d | %.2f | %.2f | %.2f | %.4f | %.0f | %.0f | %s |' % (n, k, $uc + $sc, c1, ck, (ck - c1) / (n * k) * 1e6, $mk / 1024, $mk * 1024 / n, '$load'))"
+c1, ck, cb = $u1 + $s1, $uk + $sk, $ub + $sb
+print('| %d | %d | %.2f | %.2f | %.2f / %.2f | %.4f / %.4f | %.0f | %.0f | %s |' % (n, k, $uc + $sc, c1, ck, cb, (ck - c1) / (n * k) * 1e6, (cb - c1) / (n * k) * 1e6, $mk / 1024, $mk * 1024 / n, '$load'))"
 done

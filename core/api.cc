@@ -18,6 +18,7 @@
 #include "core/step/parallel.h"
 #include "core/step/particle_order.h"
 #include "core/step/step.h"
+#include "core/step/thread_choice.h"
 
 namespace magfilt {
 
@@ -207,9 +208,18 @@ RunOutcome run_impl(const v1::Scene& scene, RunSink& sink, const Model* compiled
     sink.on_checkpoint(save_checkpoint(m, s, p), {s.step, s.t, seq, snap_seq});
   };
 
+  // the pool, or this thread alone, whichever is faster on the machine as it is now
+  // (the same bits either way: core/step/thread_choice.h)
+  ThreadChoice choice(m.threads_fixed ? nullptr : pool, job_threads(1 << 20, opts));
+  auto pool_for_step = [&] {
+    if (!pool || m.threads_fixed) return pool;
+    const double now =
+        std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    return choice.next(now);
+  };
   std::string stop;
   for (;;) {
-    step(m, s, pool);
+    step(m, s, pool_for_step());
     // the kinetic energy feeds the health check and the samples
     // a dt predicted unstable (numerics.allow_unstable) is watched every step: it blows up
     // within a few steps, before the analysis interval would see it
@@ -265,6 +275,11 @@ RunOutcome run_impl(const v1::Scene& scene, RunSink& sink, const Model* compiled
   const double wall = wall_now();
   restore_id_order(m, s);  // the outputs read the particles by index = id
   out.result = results.finish(s, stop, wall);
+  if (pool && !m.threads_fixed && choice.steps() > 0) {
+    auto& mx = *out.result.mutable_metrics();
+    mx["threads_pool_step_fraction"] = double(choice.pool_steps()) / double(choice.steps());
+    mx["threads_choices"] = choice.choices();
+  }
   // the state the run ended with (succeeded or failed; a cancelled run, which a daemon
   // shutdown resumes from its checkpoint, ends without one). Taken at the step of the last
   // periodic snapshot, it replaces that one (same seq, final set).

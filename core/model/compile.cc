@@ -285,6 +285,7 @@ Model compile(const v1::Scene& sc) {
                                                  : IntegratorKind::kVelocityVerlet;
   m.allow_unstable = nu.allow_unstable();
   m.threads = std::max(1, int(spec::or_default(nu, "threads")));
+  m.threads_fixed = nu.threads_fixed();
   // storage order (core/step/particle_order.h): AUTO re-sorts from kSpatialStorageMin on
   constexpr int kSpatialStorageMin = 1024;
   switch (nu.particle_storage()) {

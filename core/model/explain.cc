@@ -151,7 +151,12 @@ std::string explain_scene(const v1::Scene& scene, const RunOptions& opts) {
   o << "threads: " << threads << " (numerics.threads " << m.threads
     << ", at most cores / jobs running at once = " << job_threads(1 << 20, opts) << " here"
     << (threads < m.threads ? ": capped, no oversubscription" : "")
-    << "); results are bit-identical for any count\n";
+    << "); results are bit-identical for any count";
+  if (threads > 1)
+    o << (m.threads_fixed ? "; every step on them (numerics.threads_fixed)"
+                          : "; used while the machine has a core free for each (counted "
+                            "every 1-8 s; else one thread; numerics.threads_fixed: always)");
+  o << "\n";
   o << "particle storage: " << (m.spatial_storage ? "spatial, re-sorted at list builds" : "by id")
     << " (" << m.storage_why << "); results are bit-identical in either order\n";
   o << "lists: skin " << m.skin << " m; near reach a_i + a_j + " << m.near_gap << " m";

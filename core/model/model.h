@@ -168,6 +168,7 @@ struct Model {
   double tau_p = 0;          // particle response time rho_s d^2/(18 eta) [s]
   bool allow_unstable = false;
   int threads = 1;
+  bool threads_fixed = false;  // every step on the pool (else core/step/thread_choice.h)
   // the state is re-sorted into the near list's spatial order at list builds
   // (core/step/particle_order.h); the results are the same either way
   bool spatial_storage = false;

@@ -112,7 +112,7 @@ void build_near_list(const Model& m, State& s, ThreadPool* pool, bool resort) {
         std::swap(s.slot_id[b], s.slot_id[b - 1]);
   // the state re-sorted into this order: slot p is storage index p
   if (resort) {
-    permute_storage(s, s.slot_id);
+    permute_storage(s, s.slot_id, pool);
     for (int p = 0; p < n; ++p) s.slot_id[p] = p;
   }
   s.slot_of.resize(n);

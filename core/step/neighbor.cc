@@ -4,30 +4,33 @@
 #include <cmath>
 
 #include "core/step/cell_grid.h"
+#include "core/step/parallel.h"
 
 namespace magfilt {
 
-void wrap_positions(const Model& m, State& s) {
+void wrap_positions(const Model& m, State& s, ThreadPool* pool) {
   s.wrap_sx.resize(m.n);
   s.wrap_sy.resize(m.n);
-  for (int i = 0; i < m.n; ++i) {
-    Vec3& p = s.x[i];
-    double kx = std::floor(p.x() / m.lx), ky = std::floor(p.y() / m.ly);
-    p.x() -= m.lx * kx;
-    p.y() -= m.ly * ky;
-    // floor can return lx exactly for tiny negative inputs
-    if (p.x() >= m.lx) {
-      p.x() -= m.lx;
-      kx += 1;
+  for_particles(pool, m.n, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      Vec3& p = s.x[i];
+      double kx = std::floor(p.x() / m.lx), ky = std::floor(p.y() / m.ly);
+      p.x() -= m.lx * kx;
+      p.y() -= m.ly * ky;
+      // floor can return lx exactly for tiny negative inputs
+      if (p.x() >= m.lx) {
+        p.x() -= m.lx;
+        kx += 1;
+      }
+      if (p.y() >= m.ly) {
+        p.y() -= m.ly;
+        ky += 1;
+      }
+      // the shift each particle took: the history carry-over re-keys its contacts by it
+      s.wrap_sx[i] = static_cast<int>(kx);
+      s.wrap_sy[i] = static_cast<int>(ky);
     }
-    if (p.y() >= m.ly) {
-      p.y() -= m.ly;
-      ky += 1;
-    }
-    // the shift each particle took: the history carry-over re-keys its contacts by it
-    s.wrap_sx[i] = static_cast<int>(kx);
-    s.wrap_sy[i] = static_cast<int>(ky);
-  }
+  });
 }
 
 namespace {
@@ -162,15 +165,24 @@ void reserve_lists(const Model& m, State& s) {
   s.cell_next.reserve(n);
 }
 
-bool lists_need_rebuild(const Model& m, const State& s) {
+bool lists_need_rebuild(const Model& m, const State& s, ThreadPool* pool) {
   const double lim2 = 0.25 * m.skin * m.skin;
-  for (int i = 0; i < m.n; ++i)
-    if ((s.x[i] - s.x_at_build[i]).squaredNorm() > lim2) return true;
+  auto moved = [&](int begin, int end) {
+    for (int i = begin; i < end; ++i)
+      if ((s.x[i] - s.x_at_build[i]).squaredNorm() > lim2) return true;
+    return false;
+  };
+  if (!pool || pool->chunks_for(m.n) <= 1) return moved(0, m.n);
+  PartSlot* flag = pool->chunk_slots();
+  auto body = [&](int c, int begin, int end) { flag[c].value = moved(begin, end) ? 1 : 0; };
+  pool->for_chunks(m.n, body);
+  for (int c = 0; c < pool->chunks_for(m.n); ++c)
+    if (flag[c].value != 0) return true;
   return false;
 }
 
 void rebuild_lists(const Model& m, State& s, ThreadPool* pool) {
-  wrap_positions(m, s);
+  wrap_positions(m, s, pool);
   const int n = m.n;
   const bool wrapped = static_cast<int>(s.wrap_sx.size()) == n;
   // the far list holds while no particle moved more than (skin + far_skin_extra)/2 since

@@ -12,7 +12,7 @@ class ThreadPool;
 // wrap x and y of every particle into [0, lx) x [0, ly). only called at list builds, so
 // the image shifts stored in the lists stay valid between builds. records the shift of
 // each particle (s.wrap_sx, s.wrap_sy) for the history carry-over of the next build.
-void wrap_positions(const Model& m, State& s);
+void wrap_positions(const Model& m, State& s, ThreadPool* pool = nullptr);
 
 // builds the FULL list `list` (rows and entries are storage indices, both directions)
 // with every pair whose centre distance is below reach(i, j) + skin, where reach = a_i +
@@ -31,8 +31,9 @@ void build_near_list(const Model& m, State& s, ThreadPool* pool = nullptr, bool 
 // they are not in contact); for tests and diagnostics, O(list size).
 Vec3 contact_spring(const State& s, int i, int j);
 
-// largest displacement since the last build > skin/2: the lists must be rebuilt.
-bool lists_need_rebuild(const Model& m, const State& s);
+// largest displacement since the last build > skin/2: the lists must be rebuilt. on the
+// pool when given.
+bool lists_need_rebuild(const Model& m, const State& s, ThreadPool* pool = nullptr);
 
 // reserves every list, its scratch and the cell grid for the densest state the scene can
 // reach (a random close packing, solid fraction 0.64, over the whole liquid height), so

@@ -4,6 +4,7 @@
 #include <numeric>
 
 #include "core/step/neighbor.h"
+#include "core/step/parallel.h"
 
 namespace magfilt {
 
@@ -33,25 +34,28 @@ namespace {
 
 // a[p] = old a[order[p]] through the scratch (swapped in: its storage becomes the array's)
 template <class T>
-void permute_one(std::vector<T>& a, std::vector<T>& scratch, const std::vector<int>& order) {
-  const size_t n = order.size();
-  if (a.size() != n) return;  // an array the model does not use
+void permute_one(std::vector<T>& a, std::vector<T>& scratch, const std::vector<int>& order,
+                 ThreadPool* pool) {
+  const int n = static_cast<int>(order.size());
+  if (static_cast<int>(a.size()) != n) return;  // an array the model does not use
   scratch.resize(n);
-  for (size_t p = 0; p < n; ++p) scratch[p] = a[order[p]];
+  for_particles(pool, n, [&](int begin, int end) {
+    for (int p = begin; p < end; ++p) scratch[p] = a[order[p]];
+  });
   a.swap(scratch);
 }
 
 }  // namespace
 
-void permute_storage(State& s, const std::vector<int>& order) {
+void permute_storage(State& s, const std::vector<int>& order, ThreadPool* pool) {
   for (auto* a :
        {&s.x, &s.v, &s.f, &s.omega, &s.torque, &s.wall_hist, &s.top_hist, &s.m, &s.h_scratch, &s.a1,
         &s.a2, &s.aw1, &s.aw2, &s.v1, &s.v2, &s.x_at_build, &s.x_at_far_build, &s.f_far})
-    permute_one(*a, s.permute_scratch, order);
+    permute_one(*a, s.permute_scratch, order, pool);
   ParticleProps& p = s.props;
   for (auto* a : {&p.radius, &p.mass, &p.inv_mass, &p.inv_inertia, &p.drag_coef, &p.moment})
-    permute_one(*a, s.permute_scalar, order);
-  for (auto* a : {&s.id, &s.wrap_sx, &s.wrap_sy}) permute_one(*a, s.permute_int, order);
+    permute_one(*a, s.permute_scalar, order, pool);
+  for (auto* a : {&s.id, &s.wrap_sx, &s.wrap_sy}) permute_one(*a, s.permute_int, order, pool);
   for (int i = 0; i < static_cast<int>(s.id.size()); ++i) s.index_of[s.id[i]] = i;
 }
 

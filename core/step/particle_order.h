@@ -11,6 +11,8 @@
 
 namespace magfilt {
 
+class ThreadPool;
+
 // storage in id order (id[i] == i) with the per-particle constants copied from the model;
 // make_state() and restore_checkpoint() call it. reserves the re-sort scratch when the
 // model re-sorts (no step allocates).
@@ -21,8 +23,8 @@ void init_storage(const Model& m, State& s);
 // forces, rotation, wall springs, moments, integrator history, list build positions, the
 // held far force, the constants); slot_id and the far list are the caller's (their
 // indices are storage indices: the near-list build sets slot_id to the identity and the
-// far list is rebuilt). O(n), no allocation after init_storage().
-void permute_storage(State& s, const std::vector<int>& order);
+// far list is rebuilt). O(n), on the pool when given, no allocation after init_storage().
+void permute_storage(State& s, const std::vector<int>& order, ThreadPool* pool = nullptr);
 
 // re-sorts the state back into id order (storage index i holds particle i), for the
 // outputs at the end of a run; the lists stay valid (slot_id re-mapped, the far list

@@ -41,7 +41,7 @@ void initialize(const Model& m, State& s, ThreadPool* pool) {
 
 void step(const Model& m, State& s, ThreadPool* pool) {
   // neighbour lists: skin criterion at its interval
-  if (s.step % m.every_neighbor == 0 && lists_need_rebuild(m, s)) rebuild_lists(m, s, pool);
+  if (s.step % m.every_neighbor == 0 && lists_need_rebuild(m, s, pool)) rebuild_lists(m, s, pool);
   // magnetic moments at their interval (paper 3.2 "updating the magnetic moments")
   if (m.on.mutual_dipole && s.step % m.every_moment == 0) update_moments(m, s);
   // positions, velocities, and forces at the new state

@@ -58,6 +58,7 @@ v1::Scene scene(const std::string& json, const std::string& storage, int threads
   EXPECT_TRUE(v1::ParticleStorage_Parse(storage, &order)) << storage;
   sc.mutable_numerics()->set_particle_storage(order);
   sc.mutable_numerics()->set_threads(threads);
+  sc.mutable_numerics()->set_threads_fixed(true);  // every step on the threads
   return sc;
 }
 
