@@ -282,6 +282,15 @@ Model compile(const v1::Scene& sc) {
                  : nu.integrator() == v1::BEEMAN ? IntegratorKind::kBeeman
                  : nu.integrator() == v1::EULER  ? IntegratorKind::kEuler
                                                  : IntegratorKind::kVelocityVerlet;
+  // the exponential drag update is written into velocity Verlet's kicks (integrate.cc,
+  // docs/physics.md §5.4); the multistep schemes extrapolate the drag with the other forces
+  // from their history, and explicit Euler is kept as the method that fails first
+  if (nu.drag_update() == v1::EXACT && m.integrator != IntegratorKind::kVelocityVerlet)
+    fail("numerics.drag_update",
+         std::string("EXACT is available with numerics.integrator VELOCITY_VERLET only (got ") +
+             v1::Integrator_Name(nu.integrator()) +
+             "); use WITH_FORCES with this integrator, or VELOCITY_VERLET");
+  m.exact_drag = nu.drag_update() == v1::EXACT && m.on.drag;
   m.allow_unstable = nu.allow_unstable();
   m.threads = std::max(1, int(spec::or_default(nu, "threads")));
   m.force_tolerance = spec::or_default(nu, "force_tolerance");

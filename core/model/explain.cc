@@ -81,7 +81,17 @@ void explain_time(const Model& m, const TimeScales& ts, std::ostream& o) {
   o << "  contact: omega_0 " << ts.contact_omega << " 1/s at expected overlap " << ts.lambda_max
     << " m (impact speed " << impact_speed(m) << " m/s, load " << estimate_max_contact_force(m)
     << " N)\n";
-  if (ts.tau_p > 0) o << "  drag: tau_p " << ts.tau_p << " s\n";
+  if (ts.tau_p > 0) {
+    o << "  drag: tau_p " << ts.tau_p << " s; ";
+    if (ts.drag_exact)
+      o << "exact drag update (numerics.drag_update EXACT, exponential): not a step limit; "
+           "with the drag among the forces dt would be limited to "
+        << ts.dt_drag << " s (dt/tau_p = " << m.dt / ts.tau_p << ")\n";
+    else
+      o << "drag among the forces: dt <= " << ts.dt_drag
+        << " s (dt/tau_p <= " << ts.dt_drag / ts.tau_p
+        << "; numerics.drag_update EXACT lifts it)\n";
+  }
   if (m.on.double_layer || m.on.van_der_waals)
     o << "  colloidal: restoring DLVO stiffness omega " << ts.colloid_omega << " 1/s\n";
   if (ts.vdw_omega > 0)

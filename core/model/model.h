@@ -161,6 +161,9 @@ struct Model {
 
   // integration
   IntegratorKind integrator = IntegratorKind::kVelocityVerlet;
+  // the linear Stokes drag integrated exactly over the step (exponential integrator,
+  // velocity Verlet; docs/physics.md §5.4), set only when the model has drag
+  bool exact_drag = false;
   double dt = 0;
   std::string dt_limited_by;
   double dt_stable = 0;      // predicted stability limit of the chosen integrator [s]

@@ -281,14 +281,16 @@ TimeScales time_scales(const Model& m) {
       ts.detail = why;
     }
   };
-  // drag relaxation v' = -v/tau_p: explicit updates need dt below ~tau_p (docs/physics.md §5.3)
+  // drag relaxation v' = -v/tau_p: explicit updates need dt below ~tau_p (docs/physics.md §5.3);
+  // the exact drag update relaxes with e^{-dt/tau_p} at any dt (§5.4): no limit
   if (m.on.drag) {
     ts.tau_p = m.rho_s * m.d_min * m.d_min / (18 * m.eta);
-    const double lim = stable_relaxation_dt(m.integrator) * ts.tau_p;
+    ts.dt_drag = stable_relaxation_dt(m.integrator) * ts.tau_p;
+    ts.drag_exact = m.exact_drag;
     std::ostringstream w;
     w.precision(3);
     w << "tau_p = " << ts.tau_p << " s, dt/tau_p <= " << stable_relaxation_dt(m.integrator);
-    consider(lim, "drag", w.str());
+    if (!m.exact_drag) consider(ts.dt_drag, "drag", w.str());
   }
   // colloidal forces (docs/physics.md §3.1-3.3), analytic dF/dh of the smallest equal pair. only a
   // restoring stiffness k = -dF/dh > 0 (double layer, a DLVO secondary minimum) makes an

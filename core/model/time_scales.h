@@ -58,8 +58,12 @@ void derive_far_interval(Model& m, int every);
 struct TimeScales {
   double contact_omega =
       0;  // omega_0 = sqrt(1.5 k_n sqrt(lambda_max)/m*) [1/s] (docs/physics.md §4.2)
-  double lambda_max = 0;     // expected largest overlap [m]
-  double tau_p = 0;          // drag response time rho_s d^2/(18 eta) [s] (docs/physics.md §2.2)
+  double lambda_max = 0;  // expected largest overlap [m]
+  double tau_p = 0;       // drag response time rho_s d^2/(18 eta) [s] (docs/physics.md §2.2)
+  double dt_drag = 0;     // the drag relaxation limit of the integrator with the drag
+                          // among the forces, stable_relaxation_dt x tau_p [s]; with the
+                          // exact drag update (drag_exact) reported, not a limit (§5.4)
+  bool drag_exact = false;
   double colloid_omega = 0;  // largest restoring DLVO stiffness -dF/dh > 0 over h >= h_min [1/s]
   double vdw_omega = 0;      // sqrt(|dF/dh|/m*) of van der Waals at h_min: anti-restoring,
                              // reported, not a stability limit (time_scales.cc) [1/s]

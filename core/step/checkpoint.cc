@@ -201,9 +201,11 @@ std::string save_checkpoint(const Model& m, const State& s, const RunProgress& r
   // particles
   for (const auto* v : {&s.x, &s.v, &s.f, &s.omega, &s.torque, &s.wall_hist, &s.top_hist, &s.m})
     w.vec(*v);
-  // integrator history (multistep schemes only read it)
+  // integrator history (multistep schemes only read it; the exact drag update of velocity
+  // Verlet keeps the other forces of the last evaluation in a1)
   const bool ms = multistep(m);
-  for (const auto* v : {&s.a1, &s.a2, &s.aw1, &s.aw2, &s.v1, &s.v2}) w.vec(*v, ms);
+  w.vec(s.a1, ms || m.exact_drag);
+  for (const auto* v : {&s.a2, &s.aw1, &s.aw2, &s.v1, &s.v2}) w.vec(*v, ms);
   // neighbour lists as built, the build positions, the spatial order
   write_list(w, s.near);
   write_list(w, s.far);

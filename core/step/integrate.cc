@@ -83,6 +83,97 @@ void velocity_verlet(const Model& m, State& s, ThreadPool* pool, Eval&& eval) {
   });
 }
 
+// the phi functions of the exponential update at z = dt/tau: phi1 = (1 - e^-z)/z,
+// phi2 = (z - 1 + e^-z)/z^2 (-> 1 and 1/2 as z -> 0), and 1 - e^-z; the series below
+// z = 0.1 (to z^8, truncation < 1e-17) avoids the cancellation of the closed forms.
+struct DragPhi {
+  double one_minus_e = 0, phi1 = 1, phi2 = 0.5;
+};
+DragPhi drag_phi(double z) {
+  DragPhi p;
+  p.one_minus_e = -std::expm1(-z);
+  if (z < 0.1) {
+    // phi2 = sum_k (-z)^k/(k + 2)!, phi1 = 1 - z phi2
+    double term = 0.5, sum = 0;
+    for (int k = 0; k <= 8; ++k) {
+      sum += term;
+      term *= -z / (k + 3);
+    }
+    p.phi2 = sum;
+    p.phi1 = 1 - z * sum;
+  } else {
+    p.phi1 = p.one_minus_e / z;
+    p.phi2 = (1 - p.phi1) / z;
+  }
+  return p;
+}
+
+// velocity Verlet with the stokes drag integrated exactly over the step (exponential
+// integrator, docs/physics.md §5.4). with G(t) = F_other(t) + c u(t) linear over the step
+// (trapezoidal in the other forces, as velocity Verlet), m v' = G - c v has the exact
+// solution below; with the other forces and u constant it is the exact relaxation
+// v(t) = w + (v0 - w) e^{-t/tau}, w = u + F_other/c, tau = m/c, and x(t) its integral:
+//   x+ = x + dt (phi1 v + (1 - phi1) u0) + dt^2/m phi2 F0
+//   v_mid = v + (1 - e^{-z/2}) (u0 - v) + (dt/2m) phi1(z/2) F0      (forces are taken here)
+//   v+ = v + (1 - e^{-z}) (u0 - v) + dt/m phi1 F0 + z phi2 (u1 - u0) + dt/m phi2 (F1 - F0)
+// z = dt/tau, F0/F1 and u0/u1 the other forces and the fluid velocity at the start and at
+// the end of the step. as z -> 0 this is plain velocity Verlet; at z >> 1 it gives
+// v+ = u1 + F1/c (the overdamped limit) with no step limit from the drag. F_other of the
+// last evaluation is kept in s.a1 (s.history_steps > 0), so a change of the filtrate
+// velocity between steps is seen at once; at the first step it is s.f less the drag.
+template <class Eval>
+void velocity_verlet_exact_drag(const Model& m, State& s, ThreadPool* pool, Eval&& eval) {
+  const double dt = m.dt, h = 0.5 * dt;
+  const bool have_other = s.history_steps > 0;
+  // s.xs holds u0 of each particle from the first half to the second (scratch)
+  for_particles(pool, m.n, [&](int begin, int end) {
+    double z_last = -1;
+    DragPhi p, ph;
+    for (int i = begin; i < end; ++i) {
+      const double c = m.drag_coef[i], z = dt * c * m.inv_mass[i];
+      if (z != z_last) {  // monodisperse scenes: once per chunk
+        p = drag_phi(z);
+        ph = drag_phi(0.5 * z);
+        z_last = z;
+      }
+      const Vec3 u0 = fluid_velocity(m, s.flow, s.x[i].z());
+      const Vec3 v0 = s.v[i];
+      const Vec3 f0 = have_other ? s.a1[i] : Vec3(s.f[i] - c * (u0 - v0));
+      s.a1[i] = f0;
+      s.xs[i] = u0;
+      s.x[i] += dt * (p.phi1 * v0 + (z * p.phi2) * u0) + (dt * dt * m.inv_mass[i] * p.phi2) * f0;
+      s.v[i] = v0 + ph.one_minus_e * (u0 - v0) + (h * m.inv_mass[i] * ph.phi1) * f0;
+      // v0 for the second half (s.vs: scratch)
+      s.vs[i] = v0;
+    }
+    if (m.on.rotation)
+      for (int i = begin; i < end; ++i) s.omega[i] += h * m.inv_inertia[i] * s.torque[i];
+  });
+  eval();
+  for_particles(pool, m.n, [&](int begin, int end) {
+    double z_last = -1;
+    DragPhi p;
+    for (int i = begin; i < end; ++i) {
+      const double c = m.drag_coef[i], z = dt * c * m.inv_mass[i];
+      if (z != z_last) {
+        p = drag_phi(z);
+        z_last = z;
+      }
+      const Vec3 u0 = s.xs[i], v0 = s.vs[i], f0 = s.a1[i];
+      const Vec3 u1 = fluid_velocity(m, s.flow, s.x[i].z());
+      const Vec3 f1 = s.f[i] - c * (u1 - s.v[i]);  // the other forces at (x+, v_mid)
+      const Vec3 v1 = v0 + p.one_minus_e * (u0 - v0) + (dt * m.inv_mass[i] * p.phi1) * f0 +
+                      (z * p.phi2) * (u1 - u0) + (dt * m.inv_mass[i] * p.phi2) * (f1 - f0);
+      s.v[i] = v1;
+      s.a1[i] = f1;
+      s.f[i] = f1 + c * (u1 - v1);  // the total force with the drag at the new velocity
+    }
+    if (m.on.rotation)
+      for (int i = begin; i < end; ++i) s.omega[i] += h * m.inv_inertia[i] * s.torque[i];
+  });
+  s.history_steps = 1;
+}
+
 // explicit Euler: x and v both from the old derivatives; the method that fails first.
 template <class Eval>
 void euler(const Model& m, State& s, Eval&& eval) {
@@ -100,18 +191,20 @@ struct Probe {
   Model m;
   State s;
   std::vector<double*> comp;  // the scheme's state components (x parts of the vectors)
-  Probe(IntegratorKind kind, bool relaxation) {
+  Probe(IntegratorKind kind, bool relaxation, bool exact_drag = false) {
     m.n = 1;
     m.integrator = kind;
     m.mass = m.inv_mass = m.radius = {1.0};
     m.on.drag = relaxation;
+    m.exact_drag = relaxation && exact_drag;
     m.drag_coef = {relaxation ? 1.0 : 0.0};
     for (auto* v : {&s.x, &s.v, &s.f, &s.a1, &s.a2, &s.v1, &s.v2, &s.xs, &s.vs})
       v->assign(1, Vec3::Zero());
     if (!relaxation) comp.push_back(&s.x[0].x());
     comp.push_back(&s.v[0].x());
     comp.push_back(&s.f[0].x());
-    if (kind == IntegratorKind::kBeeman) comp.push_back(&s.a1[0].x());
+    // beeman's previous acceleration; the exact drag update's other force
+    if (kind == IntegratorKind::kBeeman || m.exact_drag) comp.push_back(&s.a1[0].x());
     if (kind == IntegratorKind::kAbm3)
       for (auto* p : {&s.v1[0].x(), &s.v2[0].x(), &s.a1[0].x(), &s.a2[0].x()}) comp.push_back(p);
   }
@@ -156,7 +249,10 @@ void integrate_step(const Model& m, State& s, ThreadPool* pool) {
   auto dem = [&] { compute_forces(m, s, m.dt, true, pool); };
   switch (m.integrator) {
     case IntegratorKind::kVelocityVerlet:
-      velocity_verlet(m, s, pool, dem);
+      if (m.exact_drag)
+        velocity_verlet_exact_drag(m, s, pool, dem);
+      else
+        velocity_verlet(m, s, pool, dem);
       break;
     case IntegratorKind::kEuler:
       euler(m, s, dem);
@@ -175,7 +271,10 @@ void integrate_step_linear(const Model& m, State& s, double k, double c) {
   auto lin = [&] { linear_test_forces(m, s, k, c); };
   switch (m.integrator) {
     case IntegratorKind::kVelocityVerlet:
-      velocity_verlet(m, s, nullptr, lin);
+      if (m.exact_drag)
+        velocity_verlet_exact_drag(m, s, nullptr, lin);
+      else
+        velocity_verlet(m, s, nullptr, lin);
       break;
     case IntegratorKind::kEuler:
       euler(m, s, lin);
@@ -210,19 +309,31 @@ double stable_omega_dt(IntegratorKind kind, double e) {
   return stable_omega_dt_zeta(kind, -laws::damping_beta(std::clamp(e, 1e-6, 1.0)));
 }
 
-double stable_relaxation_dt(IntegratorKind kind) {
-  const auto key = std::make_pair(static_cast<int>(kind), -1.0);
+namespace {
+std::complex<double> dominant(const Eigen::VectorXcd& ev) {
+  int k = 0;
+  ev.cwiseAbs().maxCoeff(&k);
+  return ev[k];
+}
+}  // namespace
+
+std::complex<double> relaxation_root(IntegratorKind kind, bool exact_drag, double z) {
+  Probe p(kind, true, exact_drag && kind == IntegratorKind::kVelocityVerlet);
+  return dominant(p.eigenvalues(z, 0, true));
+}
+
+double stable_relaxation_dt(IntegratorKind kind, bool exact_drag) {
+  exact_drag = exact_drag && kind == IntegratorKind::kVelocityVerlet;
+  const auto key = std::make_pair(static_cast<int>(kind), exact_drag ? -2.0 : -1.0);
   {
     std::lock_guard<std::mutex> lock(g_cache_mu);
     if (auto it = g_cache.find(key); it != g_cache.end()) return it->second;
   }
-  Probe p(kind, true);
+  Probe p(kind, true, exact_drag);
   // unstable, or the dominant root complex or negative (the relative velocity flips sign)
   auto bad = [&](double z) {
-    const Eigen::VectorXcd ev = p.eigenvalues(z, 0, true);
-    int k = 0;
-    ev.cwiseAbs().maxCoeff(&k);
-    return std::abs(ev[k]) > 1 + 1e-12 || std::abs(ev[k].imag()) > 1e-12 || ev[k].real() < 0;
+    const std::complex<double> r = dominant(p.eigenvalues(z, 0, true));
+    return std::abs(r) > 1 + 1e-12 || std::abs(r.imag()) > 1e-12 || r.real() < 0;
   };
   const double z = first_failure(bad, 0.01, 10.0);
   std::lock_guard<std::mutex> lock(g_cache_mu);

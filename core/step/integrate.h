@@ -1,8 +1,11 @@
 // integrate.h: the time integrators behind one interface (paper 3.2, eq. 17-18;
 // docs/physics.md §5). each advances x, v (and omega) by one step and leaves s.f, s.torque
 // evaluated at the new state (velocity Verlet: at the half-step velocity, except the
-// stokes drag, which it takes at the new velocity; see integrate.cc).
+// stokes drag, which it takes at the new velocity; see integrate.cc). with m.exact_drag
+// velocity Verlet integrates the drag exactly over the step (docs/physics.md §5.4).
 #pragma once
+
+#include <complex>
 
 #include "core/model/model.h"
 #include "core/step/state.h"
@@ -33,8 +36,14 @@ double stable_omega_dt(IntegratorKind kind, double restitution);
 
 // the largest dt/tau for a pure relaxation v' = -v/tau (drag) at which the scheme is
 // stable and free of sign-flipping overshoot (the dominant root of the one-step map is
-// real and >= 0), from the spectral analysis above.
-double stable_relaxation_dt(IntegratorKind kind);
+// real and >= 0), from the spectral analysis above, scanned up to dt/tau = 10 (returned
+// when nothing fails below). exact_drag: velocity Verlet with the exact drag update
+// (docs/physics.md §5.4), whose map is e^{-dt/tau}: no failure.
+double stable_relaxation_dt(IntegratorKind kind, bool exact_drag = false);
+
+// the one-step map of the pure relaxation (as above) at dt/tau = z: its dominant
+// eigenvalue (largest modulus), for the analysis and its tests.
+std::complex<double> relaxation_root(IntegratorKind kind, bool exact_drag, double z);
 
 const char* integrator_name(IntegratorKind kind);
 

@@ -1,6 +1,7 @@
 // stokes_drag.h: Stokes drag (paper eq. 3): F = 3 pi eta d (u_fluid - v), with the fluid
 // velocity u/eps inside the profiled cake and u above it (core/step/force_stage.h fluid_velocity).
-// velocity Verlet takes it at the new velocity (integrate.cc).
+// velocity Verlet takes it at the new velocity, or exactly over the step with
+// numerics.drag_update EXACT (integrate.cc, docs/physics.md §5.4).
 #pragma once
 
 #include "core/laws/external.h"
