@@ -2,7 +2,8 @@
 // (core/checkpoint.h). N steps straight against k steps, checkpoint, restore into a fresh
 // State, N - k steps: the final states hash the same, bitwise, for a frictional contact
 // scene with rotation, a magnetic ABM3 scene with the far dipole part held over several
-// steps (mutual moments), and a cake filtration under constant pressure; with 1 and 2
+// steps (mutual moments), and a cake filtration under constant pressure (also with the
+// exact drag update); with 1 and 2
 // threads, and with a checkpoint from 1 thread restored on 2. The run loop resumed from a
 // checkpoint gives the same samples, result and particles as one that never stopped; a
 // checkpoint of another model, another version or with a flipped bit is rejected.
@@ -65,6 +66,14 @@ v1::Scene filtration_scene(int threads) {
     "numerics": {"sample_interval_s": 0.01, "threads": )" +
                std::to_string(threads) +
                R"(}, "stop": {"end_time_s": 0.3, "when_surface_meets_cake": true}})");
+}
+
+// the same filtration with the drag integrated exactly over the step: the other forces of
+// the last evaluation are integrator state (docs/physics.md §5.4)
+v1::Scene exact_drag_filtration_scene(int threads) {
+  v1::Scene sc = filtration_scene(threads);
+  sc.mutable_numerics()->set_drag_update(v1::EXACT);
+  return sc;
 }
 
 // the bytes of everything a step reads or writes that is not scratch: the checkpoint
@@ -159,6 +168,17 @@ TEST(Checkpoint, FiltrationResumesBitIdentically) {
   const int steps = static_cast<int>(0.12 / m.dt);
   expect_resume_identical(filtration_scene, steps, {steps / 3 + 1, 2 * steps / 3 + 3},
                           "filtration");
+}
+
+TEST(Checkpoint, FiltrationWithExactDragResumesBitIdentically) {
+  const Model m = compile(exact_drag_filtration_scene(1));
+  ASSERT_TRUE(m.on.flow && m.exact_drag);
+  const int steps = static_cast<int>(0.12 / m.dt);
+  // the flow is updated every m.every_flow steps: a split inside an interval and one just
+  // after an update
+  expect_resume_identical(exact_drag_filtration_scene, steps,
+                          {steps / 3 + 1, (steps / 2 / m.every_flow) * m.every_flow + 1},
+                          "filtration, exact drag");
 }
 
 // the run loop: a sink that asks for one checkpoint after `at` samples, keeps it and then
