@@ -20,8 +20,13 @@
 // every configuration runs --reps times, alternating configurations within each round
 // (noisy machines: compare within one run); the wall time is the median. the accuracy is
 // checked to be identical in every repetition (the core is deterministic).
+// --drag-updates WITH_FORCES,EXACT adds the drag update (numerics.drag_update, docs/physics.md
+// §5.4) as a configuration axis (EXACT with velocity Verlet only); --floor-with EXACT takes
+// the floor from velocity Verlet with the exact drag update at the reference's dt instead of
+// BEEMAN (whose drag limit makes fine-particle references costly).
 // usage: magfilt-bench-speed-accuracy [--scene FILE] [--set PATH=VALUE ...] [--reps N]
-//          [--safety a,b,...] [--integrators VELOCITY_VERLET,ABM3,BEEMAN] [--floor] [--csv F]
+//          [--safety a,b,...] [--integrators VELOCITY_VERLET,ABM3,BEEMAN]
+//          [--drag-updates WITH_FORCES,EXACT] [--floor] [--floor-with BEEMAN|EXACT] [--csv F]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -92,13 +97,20 @@ constexpr int kPhases = 4;
 struct Config {
   std::string integrator;
   double safety;
+  std::string drag = "WITH_FORCES";
+  double dt = 0;  // a fixed dt instead of the safety factor (0: derived)
 };
 
-void apply(Scene& sc, const std::string& integrator, double safety) {
+void apply(Scene& sc, const std::string& integrator, double safety,
+           const std::string& drag = "WITH_FORCES", double dt = 0) {
   magfilt::v1::Integrator kind;
   magfilt::v1::Integrator_Parse(integrator, &kind);
   sc.mutable_numerics()->set_integrator(kind);
   sc.mutable_numerics()->set_dt_safety(safety);
+  magfilt::v1::DragUpdate update;
+  magfilt::v1::DragUpdate_Parse(drag, &update);
+  sc.mutable_numerics()->set_drag_update(update);
+  if (dt > 0) sc.mutable_numerics()->set_dt_s(dt);
 }
 
 struct Measured {
@@ -155,7 +167,7 @@ double cpu_now() {
 Measured run_scene_case(const Scene& base, const Config& c, const Reference& ref, bool flow,
                         double area) {
   Scene sc = base;
-  apply(sc, c.integrator, c.safety);
+  apply(sc, c.integrator, c.safety, c.drag, c.dt);
   mb::SeriesSink sink;
   const auto t0 = Clock::now();
   const double c0 = cpu_now();
@@ -227,7 +239,8 @@ Measured run_collision_case(const Config& c, const std::vector<double>& dts) {
 int main(int argc, char** argv) {
   CLI::App app{"magfilt speed vs accuracy benchmark"};
   std::string scene_file, safety_s = "0.05,0.1,0.2,0.4,0.8",
-                          integ_s = "VELOCITY_VERLET,ABM3,BEEMAN", csv;
+                          integ_s = "VELOCITY_VERLET,ABM3,BEEMAN", csv, drag_s = "WITH_FORCES",
+                          floor_with = "BEEMAN";
   std::vector<std::string> sets;
   int reps = 3;
   bool floor = false;
@@ -241,6 +254,10 @@ int main(int argc, char** argv) {
                  "dt_safety of the reference run (default: smallest / 4)");
   app.add_flag("--floor", floor,
                "also run BEEMAN at the reference dt: the chaos floor of the errors");
+  app.add_option("--drag-updates", drag_s,
+                 "numerics.drag_update values (EXACT: velocity Verlet only)");
+  app.add_option("--floor-with", floor_with,
+                 "BEEMAN, or EXACT: velocity Verlet with the exact drag at the reference dt");
   app.add_option("--csv", csv, "also write the table as CSV");
   CLI11_PARSE(app, argc, argv);
   const std::string load_start = load_avg();
@@ -254,8 +271,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::vector<Config> configs;
-  for (const auto& i : split(integ_s))
-    for (const auto& s : split(safety_s)) configs.push_back({i, std::stod(s)});
+  for (const auto& d : split(drag_s))
+    for (const auto& i : split(integ_s))
+      if (d != "EXACT" || i == "VELOCITY_VERLET")
+        for (const auto& s : split(safety_s)) configs.push_back({i, std::stod(s), d});
   const double area = base.domain().lx_m() * base.domain().ly_m();
   const bool flow = !collision && base.process().mode() != magfilt::v1::NO_FLOW;
 
@@ -276,7 +295,10 @@ int main(int argc, char** argv) {
     }
     ref = reference_from(out, sink.tv, area);
     if (floor) {
-      const Measured f = run_scene_case(base, {"BEEMAN", ref_safety}, ref, flow, area);
+      const Config fc = floor_with == "EXACT"
+                            ? Config{"VELOCITY_VERLET", ref_safety, "EXACT", out.result.dt_s()}
+                            : Config{"BEEMAN", ref_safety};
+      const Measured f = run_scene_case(base, fc, ref, flow, area);
       floor_metric = f.metric;
     }
   }
@@ -307,16 +329,18 @@ int main(int argc, char** argv) {
       break;
     }
   std::printf(
-      "| integrator | dt_safety | dt s | steps | wall s (min-max) | cpu s (min-max) | "
+      "| integrator | drag update | dt_safety | dt s | steps | wall s (min-max) | cpu s (min-max) "
+      "| "
       "particle-steps/cpu-s |");
   for (const auto& n : names) std::printf(" %s |", n.c_str());
-  std::printf("\n|---|---|---|---|---|---|---|");
+  std::printf("\n|---|---|---|---|---|---|---|---|");
   for (size_t k = 0; k < names.size(); ++k) std::printf("---|");
   std::printf("\n");
   std::ofstream out_csv;
   if (!csv.empty()) {
     out_csv.open(csv);
-    out_csv << "integrator,dt_safety,dt_s,steps,wall_s_median,wall_s_min,wall_s_max,cpu_s_median,"
+    out_csv << "integrator,drag_update,dt_safety,dt_s,steps,wall_s_median,wall_s_min,wall_s_max,"
+               "cpu_s_median,"
                "cpu_s_min,cpu_s_max,"
                "particle_steps_per_cpu_s";
     for (const auto& n : names) out_csv << "," << n;
@@ -338,13 +362,13 @@ int main(int argc, char** argv) {
     const double c = median(cpus);
     const double cmin = *std::min_element(cpus.begin(), cpus.end());
     const double cmax = *std::max_element(cpus.begin(), cpus.end());
-    std::printf("| %s | %g | %.3g | %.0f | %.3g (%.3g-%.3g) | %.3g (%.3g-%.3g) | %.3g |",
-                configs[k].integrator.c_str(), configs[k].safety, last.dt, last.steps, w, wmin,
-                wmax, c, cmin, cmax, median(pps));
+    std::printf("| %s | %s | %g | %.3g | %.0f | %.3g (%.3g-%.3g) | %.3g (%.3g-%.3g) | %.3g |",
+                configs[k].integrator.c_str(), configs[k].drag.c_str(), configs[k].safety, last.dt,
+                last.steps, w, wmin, wmax, c, cmin, cmax, median(pps));
     if (out_csv)
-      out_csv << configs[k].integrator << "," << configs[k].safety << "," << last.dt << ","
-              << last.steps << "," << w << "," << wmin << "," << wmax << "," << c << "," << cmin
-              << "," << cmax << "," << median(pps);
+      out_csv << configs[k].integrator << "," << configs[k].drag << "," << configs[k].safety << ","
+              << last.dt << "," << last.steps << "," << w << "," << wmin << "," << wmax << "," << c
+              << "," << cmin << "," << cmax << "," << median(pps);
     for (const auto& n : names) {
       const auto it = last.metric.find(n);
       const double v = (last.failed || it == last.metric.end()) ? NAN : it->second;
@@ -370,7 +394,10 @@ int main(int argc, char** argv) {
     else
       std::printf("interior porosity %.5f, mean height %.5g m\n", ref.eps_int, ref.zmean);
     if (floor) {
-      std::printf("# floor: BEEMAN at the reference dt_safety deviates from the reference by");
+      std::printf("# floor: %s deviates from the reference by",
+                  floor_with == "EXACT"
+                      ? "VELOCITY_VERLET with the exact drag update at the reference dt"
+                      : "BEEMAN at the reference dt_safety");
       for (const auto& [k, v] : floor_metric) std::printf(" %s %.3g", k.c_str(), v);
       std::printf("\n");
     }
