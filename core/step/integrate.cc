@@ -142,7 +142,8 @@ void velocity_verlet_exact_drag(const Model& m, State& s, ThreadPool* pool, Eval
       const Vec3 f0 = have_other ? s.a1[i] : Vec3(s.f[i] - c * (u0 - v0));
       s.a1[i] = f0;
       s.xs[i] = u0;
-      s.x[i] += dt * (p.phi1 * v0 + (z * p.phi2) * u0) + (dt * dt * s.props.inv_mass[i] * p.phi2) * f0;
+      s.x[i] +=
+          dt * (p.phi1 * v0 + (z * p.phi2) * u0) + (dt * dt * s.props.inv_mass[i] * p.phi2) * f0;
       s.v[i] = v0 + ph.one_minus_e * (u0 - v0) + (h * s.props.inv_mass[i] * ph.phi1) * f0;
       // v0 for the second half (s.vs: scratch)
       s.vs[i] = v0;

@@ -13,13 +13,13 @@
 #include <limits>
 #include <string>
 
-#include "core/step/particle_order.h"
 #include "core/api.h"
 #include "core/laws/constants.h"
 #include "core/laws/contact.h"
 #include "core/model/compile.h"
 #include "core/model/time_scales.h"
 #include "core/step/integrate.h"
+#include "core/step/particle_order.h"
 #include "core/step/step.h"
 #include "tests/core/validation_record.h"
 
