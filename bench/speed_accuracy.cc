@@ -21,7 +21,8 @@
 // (noisy machines: compare within one run); the wall time is the median. the accuracy is
 // checked to be identical in every repetition (the core is deterministic).
 // usage: magfilt-bench-speed-accuracy [--scene FILE] [--set PATH=VALUE ...] [--reps N]
-//          [--safety a,b,...] [--integrators VELOCITY_VERLET,ABM3,BEEMAN] [--floor] [--csv F]
+//          [--safety a,b,...] [--integrators VELOCITY_VERLET,ABM3,BEEMAN,EULER] [--floor]
+//          [--csv F]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -227,7 +228,7 @@ Measured run_collision_case(const Config& c, const std::vector<double>& dts) {
 int main(int argc, char** argv) {
   CLI::App app{"magfilt speed vs accuracy benchmark"};
   std::string scene_file, safety_s = "0.05,0.1,0.2,0.4,0.8",
-                          integ_s = "VELOCITY_VERLET,ABM3,BEEMAN", csv;
+                          integ_s = "VELOCITY_VERLET,ABM3,BEEMAN,EULER", csv;
   std::vector<std::string> sets;
   int reps = 3;
   bool floor = false;

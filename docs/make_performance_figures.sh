@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # make_performance_figures.sh: the speed-vs-accuracy charts of docs/performance.md.
-# step 1 (slow, ~5-10 min per case on 2 loaded cores) measures, step 2 plots; with
+# step 1 (slow: ~20-30 min on 2 shared cores) measures, step 2 plots; with
 # --plot-only the CSVs already in docs/figures/ are plotted again.
 # usage: docs/make_performance_figures.sh [BUILD_DIR] [--plot-only]
 set -euo pipefail
@@ -11,7 +11,7 @@ bench=$build/bin/magfilt-bench-speed-accuracy
 if [[ "${2:-}" != "--plot-only" && "${1:-}" != "--plot-only" ]]; then
   "$bench" --reps 3 --csv $fig/perf_collision.csv | tee $fig/perf_collision.md
   "$bench" --scene scenes/quickstart.json --reps 3 --floor --csv $fig/perf_quickstart.csv | tee $fig/perf_quickstart.md
-  "$bench" --scene scenes/settling-bed.json --reps 1 --ref-safety 0.025 --floor --csv $fig/perf_settling.csv \
+  "$bench" --scene scenes/settling-bed.json --reps 3 --ref-safety 0.025 --floor --csv $fig/perf_settling.csv \
     | tee $fig/perf_settling.md
 fi
 
@@ -32,9 +32,9 @@ set grid
 set key bottom right
 $( [[ -n "$floor" ]] && echo "set arrow from graph 0, first $floor to graph 1, first $floor nohead dt 2 lc rgb 'gray40'
 set label 'chaos floor (BEEMAN vs VELOCITY_VERLET at the reference dt)' at graph 0.02, first $floor offset 0,0.7 tc rgb 'gray40'" )
-plot for [I in "VELOCITY_VERLET ABM3 BEEMAN"] \
+plot for [I in "VELOCITY_VERLET ABM3 BEEMAN EULER"] \
   ("< grep -E '^(integrator|" . I . ",)' $csv") using "cpu_s_median":"$col" with linespoints pt 7 title I, \
-  for [I in "VELOCITY_VERLET ABM3 BEEMAN"] \
+  for [I in "VELOCITY_VERLET ABM3 BEEMAN EULER"] \
   ("< grep -E '^(integrator|" . I . ",)' $csv") using "cpu_s_median":"$col":(sprintf("%g", column("dt_safety"))) \
   with labels offset 1.2,0.6 font ",8" notitle
 GP
