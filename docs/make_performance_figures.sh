@@ -16,11 +16,12 @@ if [[ "${2:-}" != "--plot-only" && "${1:-}" != "--plot-only" ]]; then
 fi
 
 # one chart: error (y, log) against cpu seconds (x, log), a line per integrator, each point
-# labelled with its dt_safety
+# labelled with its dt_safety; the dashed line is the chaos floor (BEEMAN against the velocity
+# Verlet reference, both at the reference dt)
 plot() {  # csv png title ylabel column [floor]
   local csv=$1 png=$2 title=$3 ylabel=$4 col=$5 floor=${6:-}
   gnuplot <<GP
-set terminal pngcairo noenhanced size 760,520 font "Sans,10"
+set terminal pngcairo noenhanced size 900,520 font "Sans,10"
 set output "$png"
 set datafile separator ","
 set datafile columnheaders
@@ -29,14 +30,13 @@ set xlabel "cpu time per run [s] (median)"
 set ylabel "$ylabel"
 set logscale xy
 set grid
-set key bottom right
-$( [[ -n "$floor" ]] && echo "set arrow from graph 0, first $floor to graph 1, first $floor nohead dt 2 lc rgb 'gray40'
-set label 'chaos floor (BEEMAN vs VELOCITY_VERLET at the reference dt)' at graph 0.02, first $floor offset 0,0.7 tc rgb 'gray40'" )
+set key outside right top
 plot for [I in "VELOCITY_VERLET ABM3 BEEMAN EULER"] \
   ("< grep -E '^(integrator|" . I . ",)' $csv") using "cpu_s_median":"$col" with linespoints pt 7 title I, \
   for [I in "VELOCITY_VERLET ABM3 BEEMAN EULER"] \
   ("< grep -E '^(integrator|" . I . ",)' $csv") using "cpu_s_median":"$col":(sprintf("%g", column("dt_safety"))) \
-  with labels offset 1.2,0.6 font ",8" notitle
+  with labels offset 1.2,0.6 font ",8" notitle$( [[ -n "$floor" ]] && echo ", \\
+  $floor with lines dt 2 lw 1.5 lc rgb 'gray40' title 'chaos floor'")
 GP
 }
 floor_of() { sed -n "s/.*floor:.* $2 \([0-9.e+-]*\).*/\1/p" "$1"; }
