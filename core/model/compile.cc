@@ -237,6 +237,24 @@ void compile_flow(const v1::Scene& sc, Model& m) {
 
 }  // namespace
 
+// docs/performance.md "Recommendation: dt_safety", docs/physics.md §5.3: per integrator the
+// largest charted dt_safety at the settling bed's chaos floor and within the quickstart's
+// tolerance, at least a factor 4 below the first failed run. Being stable is not being
+// accurate: Beeman's settled bed is 15x the floor at 0.2, velocity Verlet's at the floor.
+double default_dt_safety(IntegratorKind kind) {
+  switch (kind) {
+    case IntegratorKind::kVelocityVerlet:
+      return 0.2;
+    case IntegratorKind::kAbm3:
+      return 0.2;
+    case IntegratorKind::kBeeman:
+      return 0.1;
+    case IntegratorKind::kEuler:
+      return 0.2;
+  }
+  return 0.2;
+}
+
 Model compile(const v1::Scene& sc) {
   Model m;
   m.lx = sc.domain().lx_m();
@@ -297,7 +315,8 @@ Model compile(const v1::Scene& sc) {
   m.contact_omega = ts.contact_omega;
   m.tau_p = ts.tau_p;
   m.dt_stable = ts.dt_stable;
-  const double safety = spec::or_default(nu, "dt_safety");
+  // an explicit numerics.dt_safety wins; 0 (unset) is the integrator's own default
+  const double safety = nu.dt_safety() > 0 ? nu.dt_safety() : default_dt_safety(m.integrator);
   if (nu.dt_s() > 0) {
     m.dt = nu.dt_s();
     m.dt_limited_by = "user (numerics.dt_s)";

@@ -69,10 +69,20 @@ void explain_terms(const Model& m, std::ostream& o) {
   }
 }
 
-void explain_time(const Model& m, const TimeScales& ts, std::ostream& o) {
+// the dt_safety a derived dt used: the scene's, or the integrator's default (compile.h)
+void explain_safety(const Model& m, const v1::Numerics& nu, std::ostream& o) {
+  if (nu.dt_safety() > 0) {
+    o << " = dt_safety " << nu.dt_safety() << " (numerics.dt_safety) x stable limit";
+    return;
+  }
+  o << " = dt_safety " << default_dt_safety(m.integrator) << " (the "
+    << integrator_name(m.integrator) << " default) x stable limit";
+}
+
+void explain_time(const Model& m, const v1::Numerics& nu, const TimeScales& ts, std::ostream& o) {
   o << "integrator: " << integrator_name(m.integrator) << "\n";
   o << "time step: " << m.dt << " s (" << m.dt_limited_by << ")";
-  if (m.dt_limited_by.rfind("user", 0) != 0) o << " = dt_safety x stable limit";
+  if (m.dt_limited_by.rfind("user", 0) != 0) explain_safety(m, nu, o);
   o << "; stable limit " << m.dt_stable << " s, limited by " << ts.limited_by << ": " << ts.detail
     << "\n";
   if (m.dt > m.dt_stable)
@@ -142,7 +152,7 @@ std::string explain_scene(const v1::Scene& scene, const RunOptions& opts) {
       << " x M(H), the middle of an infinite chain along the field); the dipole cut-off, its error "
          "and the time step use the bound; a run whose moments exceed it fails\n";
   explain_terms(m, o);
-  explain_time(m, ts, o);
+  explain_time(m, scene.numerics(), ts, o);
   o << "intervals [steps]: neighbour check " << m.every_neighbor << ", moments " << m.every_moment
     << (m.on.mutual_dipole ? "" : " (unused: no mutual dipoles)") << ", analysis "
     << m.every_analysis << ", flow " << m.every_flow << (m.on.flow ? "" : " (unused: no flow)")
