@@ -25,7 +25,7 @@
 // the floor from velocity Verlet with the exact drag update at the reference's dt instead of
 // BEEMAN (whose drag limit makes fine-particle references costly).
 // usage: magfilt-bench-speed-accuracy [--scene FILE] [--set PATH=VALUE ...] [--reps N]
-//          [--safety a,b,...] [--integrators VELOCITY_VERLET,ABM3,BEEMAN]
+//          [--safety a,b,...] [--integrators VELOCITY_VERLET,ABM3,BEEMAN,EULER]
 //          [--drag-updates WITH_FORCES,EXACT] [--floor] [--floor-with BEEMAN|EXACT] [--csv F]
 #include <algorithm>
 #include <chrono>
@@ -239,7 +239,7 @@ Measured run_collision_case(const Config& c, const std::vector<double>& dts) {
 int main(int argc, char** argv) {
   CLI::App app{"magfilt speed vs accuracy benchmark"};
   std::string scene_file, safety_s = "0.05,0.1,0.2,0.4,0.8",
-                          integ_s = "VELOCITY_VERLET,ABM3,BEEMAN", csv, drag_s = "WITH_FORCES",
+                          integ_s = "VELOCITY_VERLET,ABM3,BEEMAN,EULER", csv, drag_s = "WITH_FORCES",
                           floor_with = "BEEMAN";
   std::vector<std::string> sets;
   int reps = 3;
