@@ -11,6 +11,7 @@
 #include "core/laws/contact.h"
 #include "core/laws/dipole.h"
 #include "core/model/explicit_overlap.h"
+#include "core/model/far_interval.h"
 #include "core/model/placement.h"
 #include "core/model/scene_spec.h"
 #include "core/model/term_registry.h"
@@ -333,7 +334,7 @@ Model compile(const v1::Scene& sc) {
   m.snapshot_interval = sc.output().snapshot_interval_s();
   derive_intervals(m, nu.neighbor_check_every(), nu.moment_update_every(), nu.analysis_every(),
                    nu.flow_update_every());
-  derive_far_interval(m, nu.dipole_far_every());
+  derive_far_interval(m, nu.dipole_far_every(), nu.dipole_split_rel(), nu.far_list_skin_rel());
   m.terms = active_terms(m);
   return m;
 }

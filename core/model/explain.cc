@@ -27,6 +27,28 @@ double entries(double n_p, double reach) {
   return n_p * 4.0 / 3.0 * phys::pi * reach * reach * reach;
 }
 
+// the split in time of the dipole term (far_interval.h): what set each value
+void explain_dipole_split(const Model& m, std::ostream& o) {
+  if (m.dipole_far_every <= 1) {
+    o << "\n      every pair within the cut-off in the near list, every step (no held part; "
+      << "k = 1 set by " << (m.far_every_by.empty() ? "the estimated work" : m.far_every_by) << ")";
+    return;
+  }
+  o << "\n      split in time at " << m.dipole_split << " m (" << m.dipole_split / m.d_mean
+    << " d, set by " << m.far_split_by << "): closer pairs in the near list every step, "
+    << "farther ones every k = " << m.dipole_far_every << " steps (set by " << m.far_every_by
+    << "), held in between"
+    << "\n      held-force bound: the largest pair's force changes by <= " << m.dipole_far_error
+    << " of the reference force over one interval (4 F/r x " << m.far_pair_speed << " m/s x k dt"
+    << (m.dipole_far_error > m.force_tolerance * (1 + 1e-9)
+            ? "; ABOVE numerics.force_tolerance: the user's split and k"
+            : "")
+    << ")"
+    << "\n      far-pair speed " << m.far_pair_speed << " m/s: " << m.far_pair_speed_by
+    << "\n      far list skin +" << m.far_skin_extra << " m (" << m.far_skin_extra / m.d_mean
+    << " d, set by " << m.far_skin_by << ")";
+}
+
 void explain_terms(const Model& m, std::ostream& o) {
   o << "active terms (" << m.terms.size() << "):\n";
   for (const auto& t : m.terms) {
@@ -50,13 +72,7 @@ void explain_terms(const Model& m, std::ostream& o) {
            "or shorten stop.end_time_s, or accept the error shown";
     }
     if (t.every > 1) o << "\n      every " << t.every << " steps";
-    if (t.name == std::string(terms::MagneticDipole::kName) && m.dipole_split > 0)
-      o << "\n      split in time at " << m.dipole_split << " m (" << m.dipole_split / m.d_mean
-        << " d): closer pairs in the near list every step, farther ones every "
-        << m.dipole_far_every
-        << " steps, held in between; the change of a held pair force over one interval is <= "
-        << m.dipole_far_error
-        << " of the reference force (head-to-tail, at twice the impact speed)";
+    if (t.name == std::string(terms::MagneticDipole::kName)) explain_dipole_split(m, o);
     o << "\n";
   }
   if (m.on.dipole) {

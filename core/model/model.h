@@ -150,7 +150,7 @@ struct Model {
   // multiple time stepping of the dipole (paper 3.2: separate update intervals): pairs
   // closer than dipole_split ride in the near list every step; the far part, dipole_split
   // <= r < dipole_cutoff, is evaluated every dipole_far_every steps and held in between
-  // (time_scales.cc derive_far_interval). dipole_far_error: the bound on the change of a
+  // (far_interval.cc derive_far_interval). dipole_far_error: the bound on the change of a
   // held pair force over one interval, relative to f_ref.
   double dipole_split = 0;  // centre distance [m]; 0 = no near part (every pair far)
   int dipole_far_every = 1;
@@ -158,6 +158,10 @@ struct Model {
   // extra skin of the far list [m]: it is checked at every near rebuild and rebuilt only
   // when a particle moved more than far_skin_extra/2 since its build (neighbor.cc)
   double far_skin_extra = 0;
+  // the bound's relative speed of a far pair and the speed the suspension is carried at
+  // [m/s] (far_interval.h), and what set the speed, split, interval and far skin (--explain)
+  double far_pair_speed = 0, far_carried_speed = 0;
+  std::string far_pair_speed_by, far_split_by, far_every_by, far_skin_by;
 
   // integration
   IntegratorKind integrator = IntegratorKind::kVelocityVerlet;

@@ -202,51 +202,6 @@ void update_near_gap(Model& m) {
   });
 }
 
-void derive_far_interval(Model& m, int every) {
-  m.dipole_far_every = 1;
-  m.dipole_far_error = 0;
-  m.dipole_split = 0;
-  m.far_skin_extra = 0;
-  if (!m.on.dipole) return;
-  // a held pair force changes by at most |dF/dr| v_rel k dt over k steps (head-to-tail,
-  // the largest moments, dF/dr = 4 F/r), v_rel = 2 x the impact speed. the far part
-  // starts at the split r_s and is held for k steps with that change below tol f_ref
-  // (the cut-offs' criterion). the split minimises the pair work per step: near entries
-  // (every step, half list) ~ (r_s + skin)^3 / 2, far entries (full list) ~
-  // (r_c + skin)^3 / k(r_s).
-  const double v_rel = 2 * impact_speed(m);
-  const double mass = max_mass(m), tol_f = m.force_tolerance * m.f_ref;
-  auto k_at = [&](double rs) {
-    const double change = terms::MagneticDipole::dfdr(m, mass, rs) * v_rel * m.dt;
-    return static_cast<int>(std::clamp(std::floor(tol_f / change), 1.0, 1e6));
-  };
-  const double rc = m.dipole_cutoff, skin = m.skin;
-  const double far_entries = std::pow(rc + skin, 3);
-  double best = far_entries;  // everything far, every step (k = 1, no split)
-  double best_rs = 0;
-  int best_k = 1;
-  for (int q = 0; q <= 40; ++q) {
-    const double rs = m.d_max + (rc - m.d_max) * q / 40.0;
-    const int k = every > 0 ? every : k_at(rs);
-    const double cost = 0.5 * std::pow(rs + skin, 3) + (q < 40 ? far_entries / k : 0.0);
-    if (cost < best) {
-      best = cost;
-      best_rs = rs;
-      best_k = k;
-    }
-  }
-  if (best_k <= 1 && every <= 0) return;  // no gain: one far part every step
-  m.dipole_split = best_rs;
-  m.dipole_far_every = best_rs >= rc ? 1 : best_k;
-  if (m.dipole_far_every > 1) {
-    m.dipole_far_error =
-        terms::MagneticDipole::dfdr(m, mass, best_rs) * v_rel * m.dipole_far_every * m.dt / m.f_ref;
-    // the far list, used every k steps only, takes a wider skin and is rebuilt seldom
-    m.far_skin_extra = 0.4 * m.d_mean;
-  }
-  update_near_gap(m);
-}
-
 TimeScales time_scales(const Model& m) {
   TimeScales ts;
   const double m_min = m.rho_s * phys::sphere_volume(m.d_min);

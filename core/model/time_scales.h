@@ -50,10 +50,7 @@ void derive_cutoffs(Model& m);
 // m.near_gap: the largest cutoff_gap() of the active pair terms (terms/lists.h).
 void update_near_gap(Model& m);
 
-// multiple time stepping of the dipole (paper 3.2), after dt: the split distance
-// m.dipole_split, the far interval m.dipole_far_every (`every` > 0: the user's) and its
-// error bound m.dipole_far_error; widens the near list to the split (time_scales.cc).
-void derive_far_interval(Model& m, int every);
+// multiple time stepping of the dipole (paper 3.2): far_interval.h.
 
 struct TimeScales {
   double contact_omega =
