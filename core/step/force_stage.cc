@@ -98,17 +98,16 @@ BodyFn body_fn(const Model& m) {
 
 }  // namespace
 
-void compute_far_forces(const Model& m, State& s, ThreadPool* pool) {
-  auto body = [&](int, int begin, int end) { terms::MagneticDipole::far_range(m, s, begin, end); };
-  if (pool)
-    pool->for_chunks(m.n, body);
-  else
-    body(0, 0, m.n);
+void compute_far_forces(const Model& m, State& s, ThreadPool*) {
+  // each pair once with its reaction (half the work of a row-parallel full list), serial:
+  // one pass every dipole_far_every steps, and any thread count gives the same bits
+  terms::MagneticDipole::far_pass(m, s);
 }
 
 void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool* pool) {
-  // the far dipole part at its interval (every evaluation when it is 1), held between
-  if (m.on.dipole &&
+  // the far dipole part at its interval, held between; none when every pair within the
+  // cut-off is in the near list (split at the cut-off)
+  if (m.on.dipole && m.dipole_split < m.dipole_cutoff &&
       (m.dipole_far_every <= 1 || (s.step % m.dipole_far_every == 0 && s.far_step != s.step))) {
     compute_far_forces(m, s, pool);
     s.far_step = s.step;

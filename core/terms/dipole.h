@@ -3,11 +3,12 @@
 // field, or the mutual-dipole model). split in time (paper 3.2, separate update
 // intervals; multiple time stepping with a held far force):
 //   near part, r < Model::dipole_split: in the near list, every step (this add());
-//   far part, dipole_split <= r < dipole_cutoff: the full far list, every
-//     Model::dipole_far_every steps, held in between (far_range(), State::f_far).
+//   far part, dipole_split <= r < dipole_cutoff: the full far list, each pair once,
+//     every Model::dipole_far_every steps, held in between (far_pass(), State::f_far).
 // both parts share the law; each pair is in exactly one of them.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/laws/constants.h"
@@ -48,25 +49,36 @@ struct MagneticDipole {
   [[gnu::always_inline]] static void add(const PairCtx& c, Pair& p, PairOut& out) {
     const double rs = c.m.dipole_split;
     if (p.r2 >= rs * rs) return;
-    out.f += laws::dipole_force(c.mom[p.p], c.mom[p.q], p.d);
+    const double inv_r = 1.0 / p.r;  // the loop sets p.r for terms beyond contact
+    out.f += laws::dipole_force_unit(c.mom[p.p], c.mom[p.q], p.d * inv_r, inv_r);
   }
 
-  // the far part over the full far list for particles [begin, end) (ids), into s.f_far:
-  // each i writes only f_far[i] (ranges run on different threads, any count)
-  static void far_range(const Model& m, State& s, int begin, int end) {
+  // the far part into s.f_far, each pair once (Newton's third law): the full far list's
+  // rows are sorted by j, so the entries j > i are a row's tail; a bead's own periodic
+  // images pull it both ways equally (the force is odd in r_ij, equal moments) and are
+  // skipped. serial, in row order: the same bits for any thread count.
+  static void far_pass(const Model& m, State& s) {
     const PairList& L = s.far;
     const double rs2 = m.dipole_split * m.dipole_split;
     const double rc2 = m.dipole_cutoff * m.dipole_cutoff;
-    for (int i = begin; i < end; ++i) {
+    std::fill(s.f_far.begin(), s.f_far.end(), Vec3::Zero());
+    for (int i = 0; i < m.n; ++i) {
+      const int* row = L.j.data();
+      const int first =
+          static_cast<int>(std::upper_bound(row + L.offset[i], row + L.offset[i + 1], i) - row);
+      const Vec3 xi = s.x[i], mi = s.m[i];
       Vec3 fi = Vec3::Zero();
-      for (int k = L.offset[i]; k < L.offset[i + 1]; ++k) {
+      for (int k = first; k < L.offset[i + 1]; ++k) {
         const int j = L.j[k];
-        const Vec3 d = s.x[i] - s.x[j] - Vec3(L.sx[k] * m.lx, L.sy[k] * m.ly, 0.0);
+        const Vec3 d = xi - s.x[j] - Vec3(L.sx[k] * m.lx, L.sy[k] * m.ly, 0.0);
         const double r2 = d.squaredNorm();
         if (r2 < rs2 || r2 >= rc2) continue;
-        fi += laws::dipole_force(s.m[i], s.m[j], d);
+        const double inv_r = 1.0 / std::sqrt(r2);
+        const Vec3 f = laws::dipole_force_unit(mi, s.m[j], d * inv_r, inv_r);
+        fi += f;
+        s.f_far[j] -= f;
       }
-      s.f_far[i] = fi;
+      s.f_far[i] += fi;
     }
   }
 };
