@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "core/step/cell_grid.h"
 
@@ -32,11 +33,33 @@ void wrap_positions(const Model& m, State& s) {
 
 namespace {
 
-// entry order within one particle's list: by (j, sx, sy), independent of the cell layout.
-inline bool key_less(const PairList& l, int a, int b) {
-  if (l.j[a] != l.j[b]) return l.j[a] < l.j[b];
-  if (l.sx[a] != l.sx[b]) return l.sx[a] < l.sx[b];
-  return l.sy[a] < l.sy[b];
+// entry order within one particle's list: by (j, sx, sy), independent of the cell layout,
+// as one integer key (shifts are small: |s| < 128)
+inline int64_t entry_key(const PairList& l, int k) {
+  return (int64_t(l.j[k]) << 16) | (int64_t(l.sx[k] + 128) << 8) | int64_t(l.sy[k] + 128);
+}
+
+// sorts the entries [begin, end) of one row by entry_key in place: shell sort with Ciura's
+// gaps, O(m^1.3) moves for the few hundred entries of a far-list row in a packed cake
+// (an insertion sort's m^2/4 dominated the far-list build)
+void sort_row(PairList& l, int begin, int end) {
+  static constexpr int kGaps[] = {1750, 701, 301, 132, 57, 23, 10, 4, 1};
+  for (const int gap : kGaps) {
+    for (int a = begin + gap; a < end; ++a) {
+      const int j = l.j[a];
+      const int8_t sx = l.sx[a], sy = l.sy[a];
+      const int64_t key = entry_key(l, a);
+      int b = a;
+      for (; b - gap >= begin && entry_key(l, b - gap) > key; b -= gap) {
+        l.j[b] = l.j[b - gap];
+        l.sx[b] = l.sx[b - gap];
+        l.sy[b] = l.sy[b - gap];
+      }
+      l.j[b] = j;
+      l.sx[b] = sx;
+      l.sy[b] = sy;
+    }
+  }
 }
 
 }  // namespace
@@ -48,8 +71,15 @@ void build_pair_list(const Model& m, State& s, PairList& list, double extra) {
   list.clear_entries();
   list.offset.assign(n + 1, 0);
 
-  // bin particles into cells (linked cells; scratch kept in the state)
-  const detail::Grid g = detail::make_grid(m, s, reach);
+  // bin particles into cells (linked cells; scratch kept in the state). cells of half the
+  // reach (not below the near list's reach, whose grid size the scratch is reserved for)
+  // with a stencil of ceil(reach / cell) cells each way: the stencil's volume, and so the
+  // candidates tested, is ~(2.5/3)^3 of one-reach cells
+  const double near_reach = 2 * detail::max_radius(m) + m.near_gap + m.skin;
+  detail::Grid g = detail::make_grid(m, s, std::max(0.5 * reach, std::min(near_reach, reach)));
+  g.kx = static_cast<int>(std::ceil(reach / g.cx));
+  g.ky = static_cast<int>(std::ceil(reach / g.cy));
+  g.kz = static_cast<int>(std::ceil(reach / g.cz));
   const int ncell = g.cells();
   s.cell_head.assign(ncell, -1);
   s.cell_next.resize(n);
@@ -82,15 +112,9 @@ void build_pair_list(const Model& m, State& s, PairList& list, double extra) {
         list.sy.push_back(static_cast<int8_t>(shy));
       }
     });
-    // fixed order within i (insertion sort in place: lists per particle are short)
+    // fixed order within i
     const int end = list.size();
-    for (int a = begin + 1; a < end; ++a) {
-      for (int b = a; b > begin && key_less(list, b, b - 1); --b) {
-        std::swap(list.j[b], list.j[b - 1]);
-        std::swap(list.sx[b], list.sx[b - 1]);
-        std::swap(list.sy[b], list.sy[b - 1]);
-      }
-    }
+    sort_row(list, begin, end);
     list.offset[i + 1] = end;
   }
 
@@ -171,7 +195,9 @@ bool lists_need_rebuild(const Model& m, const State& s) {
 void rebuild_lists(const Model& m, State& s, ThreadPool* pool) {
   wrap_positions(m, s);
   build_near_list(m, s, pool);
-  if (m.on.dipole) {
+  // the far list: the held far dipole part (none when the split is at the cut-off) and
+  // the mutual moments' neighbour fields
+  if (m.on.dipole && (m.on.mutual_dipole || m.dipole_split < m.dipole_cutoff)) {
     // the far list holds while no particle moved more than (skin + far_skin_extra)/2
     // since its build; checked here, at a near rebuild, with the near skin to spare
     const int n = m.n;
