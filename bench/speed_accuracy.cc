@@ -239,8 +239,8 @@ Measured run_collision_case(const Config& c, const std::vector<double>& dts) {
 int main(int argc, char** argv) {
   CLI::App app{"magfilt speed vs accuracy benchmark"};
   std::string scene_file, safety_s = "0.05,0.1,0.2,0.4,0.8",
-                          integ_s = "VELOCITY_VERLET,ABM3,BEEMAN,EULER", csv, drag_s = "WITH_FORCES",
-                          floor_with = "BEEMAN";
+                          integ_s = "VELOCITY_VERLET,ABM3,BEEMAN,EULER", csv,
+                          drag_s = "WITH_FORCES", floor_with = "BEEMAN";
   std::vector<std::string> sets;
   int reps = 3;
   bool floor = false;

@@ -55,7 +55,14 @@ class StoreSink : public RunSink {
   }
   const std::optional<v1::Snapshot>& final_snapshot() const { return final_; }
 
-  bool cancel_requested() const override { return cancel_.load() || shutdown_.load(); }
+  // a shutdown stops the run once its checkpoint is taken: the run polls checkpoint_due()
+  // before this, so a shutdown that arrives between the two polls gets its checkpoint after
+  // the next step instead of none (and if no checkpoint comes, it stops after two more)
+  bool cancel_requested() const override {
+    if (cancel_.load()) return true;
+    if (!shutdown_.load()) return false;
+    return shutdown_checkpoint_ || ++shutdown_polls_ > 2;
+  }
 
   // polled after every step: one clock read (tens of ns against a step of microseconds)
   bool checkpoint_due() override {
@@ -119,6 +126,7 @@ class StoreSink : public RunSink {
   const Clock::duration every_;
   Clock::time_point next_checkpoint_;
   bool shutdown_checkpoint_ = false;
+  mutable int shutdown_polls_ = 0;  // cancel polls since the shutdown without a checkpoint
   int checkpoints_ = 0;
   std::optional<v1::Snapshot> final_;
 };
