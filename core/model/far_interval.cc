@@ -110,11 +110,13 @@ void derive_far_interval(Model& m, int every, double split_rel, double skin_rel)
   const FarPairSpeed sp = far_pair_speed(m);
   m.far_pair_speed = sp.v;
   m.far_pair_speed_by = sp.why;
-  m.far_carried_speed = std::max(sp.u0 + sp.settle, 1e-3 * sp.v);
+  // a far-list rebuild is set off by the fastest bead: carried with the suspension, plus
+  // its own speed and its slip towards a chain (a single bead's share of the pair bound)
+  m.far_carried_speed = std::max(sp.u0 + sp.settle + sp.v0 + sp.slip, 1e-3 * sp.v);
   const double rc = m.dipole_cutoff;
   // the far list's extra skin e: the list is checked at every near rebuild and built anew
-  // when a bead moved (e + skin)/2 since its build; the carried suspension moves every
-  // bead at u_0 + v_settle. e minimises the far passes' reading of the wider list plus the
+  // when a bead moved (e + skin)/2 since its build; the fastest bead moves at u_0 +
+  // v_settle + v_0 + v_slip. e minimises the far passes' reading of the wider list plus the
   // builds (far_split_cost); skin_rel > 0: the user's
   auto best_skin = [&](int k) {
     double best_e = 0, best = INFINITY;
@@ -178,8 +180,8 @@ void derive_far_interval(Model& m, int every, double split_rel, double skin_rel)
     m.far_skin_by = "numerics.far_list_skin_rel";
   } else {
     m.far_skin_extra = best_skin(k);
-    m.far_skin_by = "the estimated far passes plus list builds, beads carried at " +
-                    fmt(m.far_carried_speed) + " m/s";
+    m.far_skin_by = "the estimated far passes plus list builds, beads at up to " +
+                    fmt(m.far_carried_speed) + " m/s (carried + slip)";
   }
   update_near_gap(m);
 }

@@ -158,7 +158,7 @@ struct Model {
   // extra skin of the far list [m]: it is checked at every near rebuild and rebuilt only
   // when a particle moved more than far_skin_extra/2 since its build (neighbor.cc)
   double far_skin_extra = 0;
-  // the bound's relative speed of a far pair and the speed the suspension is carried at
+  // the bound's relative speed of a far pair and the fastest bead's speed (carried + slip)
   // [m/s] (far_interval.h), and what set the speed, split, interval and far skin (--explain)
   double far_pair_speed = 0, far_carried_speed = 0;
   std::string far_pair_speed_by, far_split_by, far_every_by, far_skin_by;
