@@ -7,6 +7,8 @@
 #include <type_traits>
 #include <utility>
 
+#include "core/step/particle_order.h"
+
 namespace magfilt {
 
 namespace {
@@ -336,18 +338,8 @@ void restore_checkpoint(const Model& m, std::string_view b, State& s, RunProgres
 
   // the constants in the storage order, and the per-slot constants and scratch
   // build_near_list sets beside the list (near_list.cc)
-  ParticleProps& pp = s.props;
-  for (auto [to, from] : {std::pair{&pp.radius, &m.radius},
-                          {&pp.mass, &m.mass},
-                          {&pp.inv_mass, &m.inv_mass},
-                          {&pp.inv_inertia, &m.inv_inertia},
-                          {&pp.drag_coef, &m.drag_coef},
-                          {&pp.moment, &m.moment}}) {
-    to->resize(from->size());
-    for (size_t i = 0; i < from->size(); ++i) (*to)[i] = (*from)[s.id[i]];
-  }
-  s.index_of.resize(n);
-  for (int i = 0; i < n; ++i) s.index_of[s.id[i]] = i;
+  apply_storage_order(m, s);
+  const ParticleProps& pp = s.props;
   s.slot_of.resize(n);
   for (int q = 0; q < n; ++q) s.slot_of[s.slot_id[q]] = q;
   PairScratch& w = s.pair;

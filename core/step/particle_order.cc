@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <utility>
 
 #include "core/step/neighbor.h"
 #include "core/step/parallel.h"
@@ -12,14 +13,7 @@ void init_storage(const Model& m, State& s) {
   const int n = m.n;
   s.id.resize(n);
   std::iota(s.id.begin(), s.id.end(), 0);
-  s.index_of = s.id;
-  ParticleProps& p = s.props;
-  p.radius = m.radius;
-  p.mass = m.mass;
-  p.inv_mass = m.inv_mass;
-  p.inv_inertia = m.inv_inertia;
-  p.drag_coef = m.drag_coef;
-  p.moment = m.moment;
+  apply_storage_order(m, s);
   if (m.spatial_storage) {
     s.permute_scratch.reserve(n);
     s.permute_scalar.reserve(n);
@@ -28,6 +22,22 @@ void init_storage(const Model& m, State& s) {
     s.v_by_id.reserve(n);
   }
   s.slot_pid.reserve(n);
+}
+
+void apply_storage_order(const Model& m, State& s) {
+  const int n = static_cast<int>(s.id.size());
+  s.index_of.resize(n);
+  for (int i = 0; i < n; ++i) s.index_of[s.id[i]] = i;
+  ParticleProps& pp = s.props;
+  for (auto [to, from] : {std::pair{&pp.radius, &m.radius},
+                          {&pp.mass, &m.mass},
+                          {&pp.inv_mass, &m.inv_mass},
+                          {&pp.inv_inertia, &m.inv_inertia},
+                          {&pp.drag_coef, &m.drag_coef},
+                          {&pp.moment, &m.moment}}) {
+    to->resize(from->size());
+    for (size_t i = 0; i < from->size(); ++i) (*to)[i] = (*from)[s.id[i]];
+  }
 }
 
 namespace {

@@ -18,6 +18,10 @@ class ThreadPool;
 // model re-sorts (no step allocates).
 void init_storage(const Model& m, State& s);
 
+// the storage order s.id (a permutation of the ids) applied: index_of, and the per-particle
+// constants copied from the model in that order (init_storage, restore_checkpoint).
+void apply_storage_order(const Model& m, State& s);
+
 // re-sorts the state: storage index p afterwards holds what index order[p] held (order is
 // a permutation of 0..n-1). every per-particle array moves with its particle (x, v,
 // forces, rotation, wall springs, moments, integrator history, list build positions, the

@@ -37,9 +37,9 @@ ThreadPool* ThreadChoice::next(double now_s) {
     counts_[probe_n_++] = others_ ? others_() : -1;
     if (probe_n_ < kProbeSteps && (probe_n_ < 3 || now_s - probe_t0_ < 0.02)) return nullptr;
     std::sort(counts_, counts_ + probe_n_);
-    last_others_ = counts_[probe_n_ / 2];
+    const int others = counts_[probe_n_ / 2];  // the median
     // unknown (-1): the pool, as requested
-    const bool pool = last_others_ + threads_ <= cores_;
+    const bool pool = others + threads_ <= cores_;
     // on one thread a probe costs nothing (its steps run alone anyway): every quarter of
     // the first window, so that a core that frees up is used soon
     keep_s_ = !pool                             ? 0.25 * keep0_s_

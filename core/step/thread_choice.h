@@ -34,8 +34,6 @@ class ThreadChoice {
   int64_t pool_steps() const { return pool_steps_; }
   int64_t steps() const { return steps_; }
   int choices() const { return choices_; }
-  bool pool_chosen() const { return use_pool_; }
-  int last_others() const { return last_others_; }  // median of the last probe
 
  private:
   ThreadPool* pool_;
@@ -46,7 +44,7 @@ class ThreadChoice {
   int probe_n_ = 0, counts_[kProbeSteps] = {};
   double keep_t0_ = 0, probe_t0_ = 0;
   int64_t pool_steps_ = 0, steps_ = 0;
-  int choices_ = 0, last_others_ = -1;
+  int choices_ = 0;
 };
 
 }  // namespace magfilt
