@@ -7,3 +7,7 @@ target_link_libraries(magfilt_core PUBLIC magfilt_proto Eigen3::Eigen Threads::T
 if(NOT MAGFILT_FUZZ)
   target_compile_options(magfilt_core PRIVATE -O3)
 endif()
+# sqrt as one instruction, and loops with selects vectorized (the batched contact law,
+# terms/contact_batch.h): errno is never read and no floating-point trap is enabled, so
+# the results are the same; neither allows a value-changing transformation
+target_compile_options(magfilt_core PRIVATE -fno-math-errno -fno-trapping-math)

@@ -159,6 +159,7 @@ void compile_contact(const v1::Scene& sc, Model& m) {
     // E/(2(1 + nu))
     cm.e_star = e / (2 * (1 - nu * nu));
     cm.g_star = e / (2 * (1 + nu)) / (2 * (2 - nu));
+    laws::derive_contact_factors(cm);
   } else {
     // paper eq. 10 and 12: stiffness from force equilibrium at F_max and lambda_0
     cm.lambda0 = spec::or_default(c, "lambda0_rel") * m.d_mean;

@@ -34,13 +34,12 @@ inline void wall_contact(const Model& m, State& s, int i, double overlap, const 
   Vec3 v_rel = s.v[i];
   if (m.on.rotation) v_rel += s.omega[i].cross(-a * n);
   const laws::ContactKinematics k{overlap, n, v_rel, s.props.mass[i], a};
-  const double fn = laws::normal_force(m.contact, k);
-  fi += fn * n;
   // tangential history exists only with friction (xi null without it)
+  const laws::ContactForce c = laws::contact_force(m.contact, k, dt, xi, commit);
+  fi += c.fn * n;
   if (xi) {
-    const Vec3 ft = laws::tangential_force(m.contact, k, fn, dt, *xi, commit);
-    fi += ft;
-    if (m.on.rotation) ti += (-a * n).cross(ft);
+    fi += c.ft;
+    if (m.on.rotation) ti += (-a * n).cross(c.ft);
   }
   max_overlap = std::max(max_overlap, overlap / (2 * a));
 }

@@ -39,18 +39,25 @@ struct Rows<std::tuple<T...>, kRot> {
   static constexpr bool kBeyondContact =
       (... || (std::is_same_v<T, terms::DoubleLayer> || std::is_same_v<T, terms::VanDerWaals> ||
                std::is_same_v<T, terms::MagneticDipole>));
-  static constexpr bool kTorque = kRot != 0 && (... || std::is_same_v<T, terms::ContactTangential>);
+  static constexpr bool kFriction = (... || std::is_same_v<T, terms::ContactTangential>);
+  static constexpr bool kTorque = kRot != 0 && kFriction;
 
   static void run(const Model& m, State& s, double dt, bool commit, bool scatter, int begin,
                   int end, double& max_overlap) {
     PairList& L = s.near;
     PairScratch& w = s.pair;
-    const terms::PairCtx c{m, w.hot.data(), w.mom.data(), L.hist.data(), dt, commit};
+    // the contacts of the entries ahead, evaluated together (terms/contact_batch.h)
+    terms::ContactBatch contacts;
+    const int k_last = L.offset[end];
+    contacts.k_end = L.offset[begin];
+    const terms::PairCtx c{m, w.hot.data(), w.mom.data(), L.hist.data(), dt, commit, &contacts};
     double max_ov = max_overlap;
     for (int p = begin; p < end; ++p) {
       const PairSlot& si = w.hot[p];
       Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
       for (int k = L.offset[p]; k < L.offset[p + 1]; ++k) {
+        if (k == contacts.k_end)
+          contacts.fill<kTorque, kFriction>(m, w.hot.data(), L, p, k, k_last, dt);
         terms::Pair e;
         e.p = p;
         e.q = L.j[k];
@@ -58,12 +65,16 @@ struct Rows<std::tuple<T...>, kRot> {
         const PairSlot& sj = w.hot[e.q];
         e.ai = si.a;
         e.aj = sj.a;
-        e.d = si.x - sj.x - Vec3(L.sx[k] * m.lx, L.sy[k] * m.ly, 0.0);
-        e.r2 = e.d.squaredNorm();
-        if constexpr (kBeyondContact) e.r = std::sqrt(e.r2);
+        // the contact terms read the batch; the terms beyond contact need the geometry
+        if constexpr (kBeyondContact) {
+          e.d = si.x - sj.x - Vec3(L.sx[k] * m.lx, L.sy[k] * m.ly, 0.0);
+          e.r2 = e.d.squaredNorm();
+          e.r = std::sqrt(e.r2);
+        }
         terms::PairOut o;
         (T::template add<kTorque>(c, e, o), ...);
-        max_ov = std::max(max_ov, o.overlap_rel);
+        // overlap / diameter against the largest so far, divided only when it is larger
+        if (o.overlap > max_ov * o.overlap_d) max_ov = o.overlap / o.overlap_d;
         fi += o.f;
         if constexpr (kTorque) ti -= si.a * o.c;
         if (scatter) {

@@ -20,7 +20,6 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "core/laws/contact.h"
 #include "core/model/model.h"
 #include "core/step/state.h"
 
@@ -30,23 +29,26 @@ namespace magfilt::terms {
 struct Pair {
   int p = 0, q = 0, k = 0;  // row slot, partner slot, list entry
   double ai = 0, aj = 0;
-  Vec3 d;                       // r_ij = x_i - (x_j + shift)
-  double r2 = 0;                // |r_ij|^2
-  double r = 0;                 // |r_ij|: set by the loop when a term beyond contact is active, or
-                                // by ContactNormal when touching
-  bool touching = false;        // set by ContactNormal: a_i + a_j > r
-  laws::ContactKinematics kin;  // set by ContactNormal when touching
-  double fn = 0;                // normal contact force (positive pushes i away) [N]
+  Vec3 d;                 // r_ij = x_i - (x_j + shift)
+  double r2 = 0;          // |r_ij|^2
+  double r = 0;           // |r_ij|: set by the loop when a term beyond contact is active, or
+                          // by ContactNormal when touching
+  bool touching = false;  // set by ContactNormal: a_i + a_j > r
+  int contact = -1;       // set by ContactNormal when touching: the entry's index in the batch
 };
 
 // what the terms of one entry add up.
 struct PairOut {
-  Vec3 f = Vec3::Zero();   // force on i [N]; j receives -f
-  Vec3 c = Vec3::Zero();   // n x F_t [N]: torque -a_i c on i and -a_j c on j
-  double overlap_rel = 0;  // overlap / smaller diameter
+  Vec3 f = Vec3::Zero();  // force on i [N]; j receives -f
+  Vec3 c = Vec3::Zero();  // n x F_t [N]: torque -a_i c on i and -a_j c on j
+  double overlap = 0;     // contact overlap [m]
+  double overlap_d = 1;   // the smaller diameter [m]: overlap_rel = overlap / overlap_d
 };
 
-// read-only context of the loop: the model, the slots, the moments by slot, the step.
+struct ContactBatch;  // terms/contact_batch.h
+
+// context of the loop: the model, the slots, the moments by slot, the step, and the
+// contacts evaluated ahead of the entries (ContactNormal, ContactTangential read them).
 struct PairCtx {
   const Model& m;
   const PairSlot* hot;
@@ -54,6 +56,7 @@ struct PairCtx {
   Vec3* hist;       // tangential springs per entry (friction on only)
   double dt;
   bool commit;  // false: predictor evaluation, history not changed
+  ContactBatch* contacts;
 };
 
 // what the two colloidal (DLVO) terms share, given the scalar force Law::force(m, a_i, a_j,

@@ -1,0 +1,144 @@
+// contact_batch.h: the contacts of a run of near-list entries, evaluated together. a
+// contact's arithmetic is a chain of square roots and divisions (~20 cycles latency each),
+// one after the other: evaluated entry by entry the loop waits on that chain. the batch
+// first collects the touching entries of up to kCap contacts (a scan of the rows), then
+// evaluates the contact law (laws/contact.h) over them in one loop that the compiler
+// vectorizes (structure of arrays, no branch but the loop's), then the few sliding
+// contacts one by one. the pair loop's terms ContactNormal and ContactTangential read the
+// results in entry order; every sum is made in the pair loop's order, so the batch's size
+// and boundaries change no bit of the run.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/laws/contact.h"
+#include "core/model/model.h"
+#include "core/step/state.h"
+
+namespace magfilt::terms {
+
+struct ContactBatch {
+  static constexpr int kCap = 64;
+  int count = 0;   // contacts held
+  int cursor = 0;  // next contact the terms read
+  int k_end = 0;   // entries before k_end are scanned
+  // collected per contact
+  alignas(64) int k[kCap];  // list entry
+  alignas(64) double dx[kCap], dy[kCap], dz[kCap], r2[kCap];
+  alignas(64) double ai[kCap], aj[kCap], mi[kCap], mj[kCap];
+  alignas(64) double vx[kCap], vy[kCap], vz[kCap];  // v_i - v_j
+  alignas(64) double wx[kCap], wy[kCap], wz[kCap];  // a_i w_i + a_j w_j
+  alignas(64) double xix[kCap], xiy[kCap], xiz[kCap];
+  // results per contact
+  alignas(64) double r[kCap], nx[kCap], ny[kCap], nz[kCap], overlap[kCap], fn[kCap];
+  alignas(64) double ftx[kCap], fty[kCap], ftz[kCap], sx[kCap], sy[kCap], sz[kCap];
+  alignas(64) double fsq[kCap], kt[kCap], eta_t[kCap], vtx[kCap], vty[kCap], vtz[kCap];
+  // the results as the terms add them: F_n n, F_t, n x F_t, the spring after the step
+  Vec3 f_normal[kCap], f_tangential[kCap], n_cross_ft[kCap], spring[kCap];
+
+  // the next contact, if list entry e is one
+  bool at(int e) const { return cursor < count && k[cursor] == e; }
+
+  // scans the entries from k_first (of row `row`) on, up to k_last or kCap contacts, and
+  // evaluates them (docs/physics.md §4).
+  template <bool kRot, bool kTangential>
+  void fill(const Model& m, const PairSlot* hot, const PairList& L, int row, int k_first,
+            int k_last, double dt) {
+    count = 0, cursor = 0;
+    int e = k_first;
+    for (; e < k_last && count < kCap; ++e) {
+      while (e >= L.offset[row + 1]) ++row;
+      const PairSlot& si = hot[row];
+      const PairSlot& sj = hot[L.j[e]];
+      const double ex = si.x.x() - sj.x.x() - L.sx[e] * m.lx;
+      const double ey = si.x.y() - sj.x.y() - L.sy[e] * m.ly;
+      const double ez = si.x.z() - sj.x.z();
+      const double e2 = ex * ex + ey * ey + ez * ez;
+      const double rc = si.a + sj.a;
+      if (e2 >= rc * rc) continue;
+      const int c = count++;
+      k[c] = e;
+      dx[c] = ex, dy[c] = ey, dz[c] = ez, r2[c] = e2;
+      ai[c] = si.a, aj[c] = sj.a, mi[c] = si.mass, mj[c] = sj.mass;
+      vx[c] = si.v.x() - sj.v.x(), vy[c] = si.v.y() - sj.v.y(), vz[c] = si.v.z() - sj.v.z();
+      if constexpr (kRot) {
+        wx[c] = si.a * si.w.x() + sj.a * sj.w.x();
+        wy[c] = si.a * si.w.y() + sj.a * sj.w.y();
+        wz[c] = si.a * si.w.z() + sj.a * sj.w.z();
+      }
+      if constexpr (kTangential) {
+        const Vec3& h = L.hist[e];
+        xix[c] = h.x(), xiy[c] = h.y(), xiz[c] = h.z();
+      }
+    }
+    k_end = e;
+    if (m.contact.hertz_material)
+      evaluate<kRot, kTangential, true>(m.contact, dt);
+    else
+      evaluate<kRot, kTangential, false>(m.contact, dt);
+  }
+
+ private:
+  template <bool kRot, bool kTangential, bool kHertz>
+  void evaluate(const ContactModel& cm, double dt) {
+    const int n = count;
+    for (int c = 0; c < n; ++c) {
+      const double rr = std::sqrt(r2[c]);
+      const double rc = ai[c] + aj[c], msum = mi[c] + mj[c];
+      // one division for 1/r and 1/(m_i + m_j)(a_i + a_j)
+      const double t = 1.0 / (rr * msum * rc);
+      const double inv_r = msum * rc * t, inv_den = rr * t;
+      const double ux = dx[c] * inv_r, uy = dy[c] * inv_r, uz = dz[c] * inv_r;
+      const double lam = rc - rr;
+      const double m_eff = mi[c] * mj[c] * rc * inv_den;    // m_i m_j / (m_i + m_j)
+      const double r_eff = ai[c] * aj[c] * msum * inv_den;  // a_i a_j / (a_i + a_j)
+      // relative velocity of the contact points: v_i - v_j + w_i x (-a_i n) - w_j x (a_j n)
+      double ox = vx[c], oy = vy[c], oz = vz[c];
+      if constexpr (kRot) {
+        ox += uy * wz[c] - uz * wy[c];
+        oy += uz * wx[c] - ux * wz[c];
+        oz += ux * wy[c] - uy * wx[c];
+      }
+      const double vn = ox * ux + oy * uy + oz * uz;
+      const laws::ContactCoeffs q = laws::contact_coeffs<kHertz>(cm, lam, m_eff, r_eff);
+      const double f = laws::normal_force(q, vn);
+      r[c] = rr, nx[c] = ux, ny[c] = uy, nz[c] = uz, overlap[c] = lam, fn[c] = f;
+      if constexpr (kTangential) {
+        const laws::TangentialTrial tt =
+            laws::tangential_trial(q, ux, uy, uz, ox, oy, oz, vn, xix[c], xiy[c], xiz[c], dt);
+        ftx[c] = tt.fx, fty[c] = tt.fy, ftz[c] = tt.fz, fsq[c] = tt.f_sq;
+        sx[c] = tt.xx, sy[c] = tt.xy, sz[c] = tt.xz;
+        vtx[c] = tt.vtx, vty[c] = tt.vty, vtz[c] = tt.vtz;
+        kt[c] = q.k_t, eta_t[c] = q.eta_t;
+      }
+    }
+    // the few sliding contacts one by one, then the results packed as the terms read them
+    // (scalar stores: a vector built from the arrays' scalars goes through the stack)
+    for (int c = 0; c < n; ++c) {
+      const double f = fn[c];
+      f_normal[c].x() = f * nx[c], f_normal[c].y() = f * ny[c], f_normal[c].z() = f * nz[c];
+      if constexpr (kTangential) {
+        if (laws::slides(cm, f, fsq[c])) {
+          laws::TangentialTrial tt{vtx[c], vty[c], vtz[c], sx[c],  sy[c],
+                                   sz[c],  ftx[c], fty[c], ftz[c], fsq[c]};
+          laws::slide(cm, laws::ContactCoeffs{0, 0, kt[c], eta_t[c]}, f, tt);
+          ftx[c] = tt.fx, fty[c] = tt.fy, ftz[c] = tt.fz;
+          sx[c] = tt.xx, sy[c] = tt.xy, sz[c] = tt.xz;
+        }
+        Vec3& t = f_tangential[c];
+        t.x() = ftx[c], t.y() = fty[c], t.z() = ftz[c];
+        if constexpr (kRot) {
+          Vec3& q = n_cross_ft[c];
+          q.x() = ny[c] * ftz[c] - nz[c] * fty[c];
+          q.y() = nz[c] * ftx[c] - nx[c] * ftz[c];
+          q.z() = nx[c] * fty[c] - ny[c] * ftx[c];
+        }
+        Vec3& x = spring[c];
+        x.x() = sx[c], x.y() = sy[c], x.z() = sz[c];
+      }
+    }
+  }
+};
+
+}  // namespace magfilt::terms
