@@ -5,7 +5,7 @@
 //
 // written on plain scalars so that the batched pair loop (terms/contact_batch.h) runs them
 // vectorized; the walls and the tests call the Eigen forms at the end. the Hertz-Mindlin
-// coefficients share their roots (docs/physics.md §4.6): sqrt(R* lambda) gives the spring
+// coefficients share their roots (docs/physics.md §4.7): sqrt(R* lambda) gives the spring
 // force and k_t, one more root sqrt(m* sqrt(R* lambda)) both dashpots.
 #pragma once
 
@@ -34,7 +34,7 @@ inline double damping_beta(double e) {
   return le / std::sqrt(le * le + phys::pi * phys::pi);
 }
 
-// the model's constant factors of the Hertz-Mindlin dashpots (docs/physics.md §4.6), set
+// the model's constant factors of the Hertz-Mindlin dashpots (docs/physics.md §4.7), set
 // once when the model is compiled: eta_n = hertz_eta_n sqrt(m* sqrt(R* lambda)) with
 // hertz_eta_n = -2 sqrt(5/6) beta sqrt(2 E*); eta_t = hertz_eta_t sqrt(m* sqrt(R* lambda))
 // with hertz_eta_t = 2 sqrt(16/7 G*).
@@ -48,7 +48,7 @@ inline double normal_stiffness(const ContactModel& c, double r_eff) {
   return c.hertz_material ? (4.0 / 3.0) * c.e_star * std::sqrt(r_eff) : c.kn_const;
 }
 
-// the coefficients of one contact (docs/physics.md §4.2-4.4, §4.6).
+// the coefficients of one contact (docs/physics.md §4.2-4.4, §4.7).
 struct ContactCoeffs {
   double f_spring;  // elastic normal force k_n lambda^1.5 [N]
   double eta_n;  // normal dashpot -2 sqrt(5/6) beta sqrt(m* S_n), S_n = 1.5 k_n lambda^0.5 [kg/s]

@@ -46,7 +46,7 @@ struct ContactModel {
   double restitution = 1;
   double damping_beta = 0;  // ln(e)/sqrt(ln(e)^2 + pi^2) (docs/physics.md §4.3, Tsuji model)
   // Hertz-Mindlin dashpot factors (laws/contact.h derive_contact_factors, docs/physics.md
-  // §4.6): eta = factor * sqrt(m* sqrt(R* lambda)) [kg^1/2 m^-1/2 s^-1]
+  // §4.7): eta = factor * sqrt(m* sqrt(R* lambda)) [kg^1/2 m^-1/2 s^-1]
   double hertz_eta_n = 0;
   double hertz_eta_t = 0;
   double mu_static = 0;

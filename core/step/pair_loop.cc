@@ -73,6 +73,15 @@ struct Rows<std::tuple<T...>, kRot> {
         }
         terms::PairOut o;
         (T::template add<kTorque>(c, e, o), ...);
+        // an open entry adds nothing when only contact terms act (a sum less +0 is itself)
+        if constexpr (!kBeyondContact)
+          if (!e.touching) {
+            if (!scatter) {
+              w.ef[k].setZero();
+              if constexpr (kTorque) w.ec[k].setZero();
+            }
+            continue;
+          }
         // overlap / diameter against the largest so far, divided only when it is larger
         if (o.overlap > max_ov * o.overlap_d) max_ov = o.overlap / o.overlap_d;
         fi += o.f;
