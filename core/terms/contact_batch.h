@@ -80,8 +80,10 @@ struct ContactBatch {
   }
 
  private:
+  // with 4-wide vectors where the processor has them (chosen at load time); IEEE
+  // arithmetic without fused multiply-adds either way, so both give the same bits
   template <bool kRot, bool kTangential, bool kHertz>
-  void evaluate(const ContactModel& cm, double dt) {
+  [[gnu::target_clones("avx2", "default")]] void evaluate(const ContactModel& cm, double dt) {
     const int n = count;
     for (int c = 0; c < n; ++c) {
       const double rr = std::sqrt(r2[c]);
