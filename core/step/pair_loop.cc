@@ -57,16 +57,17 @@ struct Rows<std::tuple<T...>, kRot> {
       Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
       for (int k = L.offset[p]; k < L.offset[p + 1]; ++k) {
         if (k == contacts.k_end)
-          contacts.fill<kTorque, kFriction>(m, w.hot.data(), L, p, k, k_last, dt);
+          contacts.fill<kTorque, kFriction>(m, w.hot.data(), L, p, k, k_last, dt, commit);
         terms::Pair e;
         e.p = p;
         e.q = L.j[k];
         e.k = k;
-        const PairSlot& sj = w.hot[e.q];
         e.ai = si.a;
-        e.aj = sj.a;
-        // the contact terms read the batch; the terms beyond contact need the geometry
+        // the contact terms read the batch (ContactNormal sets a_j); the terms beyond
+        // contact need the geometry
         if constexpr (kBeyondContact) {
+          const PairSlot& sj = w.hot[e.q];
+          e.aj = sj.a;
           e.d = si.x - sj.x - Vec3(L.sx[k] * m.lx, L.sy[k] * m.ly, 0.0);
           e.r2 = e.d.squaredNorm();
           e.r = std::sqrt(e.r2);

@@ -19,10 +19,10 @@
 namespace magfilt::terms {
 
 struct ContactBatch {
-  static constexpr int kCap = 64;
-  int count = 0;   // contacts held
-  int cursor = 0;  // next contact the terms read
-  int k_end = 0;   // entries before k_end are scanned
+  static constexpr int kCap = 32;  // ~12 KB: the batch and its slots stay in L1
+  int count = 0;                   // contacts held
+  int cursor = 0;                  // next contact the terms read
+  int k_end = 0;                   // entries before k_end are scanned
   // collected per contact
   alignas(64) int k[kCap];  // list entry
   alignas(64) double dx[kCap], dy[kCap], dz[kCap], r2[kCap];
@@ -41,10 +41,10 @@ struct ContactBatch {
   bool at(int e) const { return cursor < count && k[cursor] == e; }
 
   // scans the entries from k_first (of row `row`) on, up to k_last or kCap contacts, and
-  // evaluates them (docs/physics.md §4).
+  // evaluates them (docs/physics.md §4). an open entry's spring is dropped here (commit).
   template <bool kRot, bool kTangential>
-  void fill(const Model& m, const PairSlot* hot, const PairList& L, int row, int k_first,
-            int k_last, double dt) {
+  void fill(const Model& m, const PairSlot* hot, PairList& L, int row, int k_first, int k_last,
+            double dt, bool commit) {
     count = 0, cursor = 0;
     int e = k_first;
     for (; e < k_last && count < kCap; ++e) {
@@ -56,7 +56,14 @@ struct ContactBatch {
       const double ez = si.x.z() - sj.x.z();
       const double e2 = ex * ex + ey * ey + ez * ez;
       const double rc = si.a + sj.a;
-      if (e2 >= rc * rc) continue;
+      if (e2 >= rc * rc) {
+        if constexpr (kTangential) {
+          // an open entry's spring is mostly zero already: no store then
+          Vec3& h = L.hist[e];
+          if (commit && (h.x() != 0 || h.y() != 0 || h.z() != 0)) h.setZero();
+        }
+        continue;
+      }
       const int c = count++;
       k[c] = e;
       dx[c] = ex, dy[c] = ey, dz[c] = ez, r2[c] = e2;

@@ -29,6 +29,7 @@ struct ContactNormal {
     p.touching = true;
     p.contact = i;
     p.r = b.r[i];
+    p.aj = b.aj[i];
     out.f += b.f_normal[i];
     out.overlap = b.overlap[i];
     out.overlap_d = 2 * std::min(p.ai, p.aj);

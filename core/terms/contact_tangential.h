@@ -21,17 +21,13 @@ struct ContactTangential {
   // after ContactNormal (which marks the entry touching)
   template <bool kRot>
   [[gnu::always_inline]] static void add(const PairCtx& c, Pair& p, PairOut& out) {
-    Vec3& xi = c.hist[p.k];
-    if (!p.touching) {
-      // an open entry's spring is mostly zero already: no store then
-      if (c.commit && (xi.x() != 0 || xi.y() != 0 || xi.z() != 0)) xi.setZero();
-      return;
-    }
+    // an open entry's spring was dropped by the batch's scan
+    if (!p.touching) return;
     const ContactBatch& b = *c.contacts;
     const int i = p.contact;
     out.f += b.f_tangential[i];
     if constexpr (kRot) out.c += b.n_cross_ft[i];
-    if (c.commit) xi = b.spring[i];
+    if (c.commit) c.hist[p.k] = b.spring[i];
   }
 };
 
