@@ -5,6 +5,8 @@
 //   U   = mu_0/(4 pi r^3) [m_i.m_j - 3 (m_i.n)(m_j.n)],    F_i = -grad_{x_i} U
 //   H_j(x_i) = (3 (m_j.n) n - m_j)/(4 pi r^3)   [A/m]  (field of dipole j, mutual model)
 // with r_ij = x_i - x_j, n = r_ij/r. the evaluators are branch-free and need r > 0.
+// cost: each pair evaluator takes one square root and one division (1/r; the powers of
+// 1/r by multiplication); the hot ones take 1/r from the caller, who has r already.
 #pragma once
 
 #include <cmath>
@@ -15,13 +17,43 @@
 
 namespace magfilt::laws {
 
+// 3 mu_0/(4 pi) [N/A^2], the prefactor of every dipole pair force (docs/physics.md §3.4)
+inline constexpr double kDipoleForceConst = 3.0 * phys::mu_0 / (4.0 * phys::pi);
+
+// force on i [N] from the unnormalised r_ij = x_i - x_j and inv_r = 1/|r_ij|: with
+// A = m_j.r_ij, B = m_i.r_ij the law above is
+//   F_i = 3 mu_0/(4 pi) r^-5 [A m_i + B m_j + (m_i.m_j - 5 A B/r^2) r_ij]   (docs/physics.md §3.4)
+// (no normal vector: 1/r, and its powers by multiplication)
+[[gnu::always_inline]] inline Eigen::Vector3d dipole_force_r(const Eigen::Vector3d& mi,
+                                                             const Eigen::Vector3d& mj,
+                                                             const Eigen::Vector3d& rij,
+                                                             double inv_r) {
+  const double inv_r2 = inv_r * inv_r;
+  const double pref = kDipoleForceConst * (inv_r2 * inv_r2 * inv_r);
+  const double a = mj.dot(rij), b = mi.dot(rij), c = mi.dot(mj);
+  return pref * (a * mi + b * mj + (c - 5.0 * a * b * inv_r2) * rij);
+}
+
+// force on i [N] when both moments lie along one unit direction e (FIXED model: every
+// moment along the applied field); k_ij = 3 mu_0 |m_i| |m_j|/(4 pi) [N m^4], u = e.r_ij:
+//   F_i = k_ij r^-5 [2 u e + (1 - 5 u^2/r^2) r_ij]   (docs/physics.md §3.4, m_i, m_j || e)
+[[gnu::always_inline]] inline Eigen::Vector3d dipole_force_aligned(const Eigen::Vector3d& e,
+                                                                   double k_ij,
+                                                                   const Eigen::Vector3d& rij,
+                                                                   double inv_r) {
+  const double inv_r2 = inv_r * inv_r;
+  const double pref = k_ij * (inv_r2 * inv_r2 * inv_r);
+  const double u = e.dot(rij);
+  return pref * ((2.0 * u) * e + (1.0 - 5.0 * u * u * inv_r2) * rij);
+}
+
 // force on i [N] from pre-normalised data: n = r_ij/r (unit), inv_r = 1/r.
 [[gnu::always_inline]] inline Eigen::Vector3d dipole_force_unit(const Eigen::Vector3d& mi,
                                                                 const Eigen::Vector3d& mj,
                                                                 const Eigen::Vector3d& n,
                                                                 double inv_r) {
   const double inv_r2 = inv_r * inv_r;
-  const double pref = 3.0 * phys::mu_0 / (4.0 * phys::pi) * inv_r2 * inv_r2;
+  const double pref = kDipoleForceConst * inv_r2 * inv_r2;
   const double a = mj.dot(n), b = mi.dot(n), c = mi.dot(mj);
   // paper eq. 7 / docs/physics.md §3.4
   return pref * (a * mi + b * mj + (c - 5.0 * a * b) * n);
@@ -31,8 +63,7 @@ namespace magfilt::laws {
 [[gnu::always_inline]] inline Eigen::Vector3d dipole_force(const Eigen::Vector3d& mi,
                                                            const Eigen::Vector3d& mj,
                                                            const Eigen::Vector3d& rij) {
-  const double inv_r = 1.0 / std::sqrt(rij.squaredNorm());
-  return dipole_force_unit(mi, mj, rij * inv_r, inv_r);
+  return dipole_force_r(mi, mj, rij, 1.0 / std::sqrt(rij.squaredNorm()));
 }
 
 // force on i [N] when both moments lie along one unit direction m_hat (FIXED model:
@@ -41,12 +72,8 @@ namespace magfilt::laws {
 //   §3.4)
 inline Eigen::Vector3d dipole_force(const Eigen::Vector3d& m_hat, double mi, double mj,
                                     const Eigen::Vector3d& rij) {
-  const double inv_r2 = 1.0 / rij.squaredNorm();
-  const double inv_r = std::sqrt(inv_r2);
-  const Eigen::Vector3d n = rij * inv_r;
-  const double u = m_hat.dot(n);
-  const double pref = 3.0 * phys::mu_0 / (4.0 * phys::pi) * mi * mj * inv_r2 * inv_r2;
-  return pref * (2.0 * u * m_hat + (1.0 - 5.0 * u * u) * n);
+  return dipole_force_aligned(m_hat, kDipoleForceConst * mi * mj, rij,
+                              1.0 / std::sqrt(rij.squaredNorm()));
 }
 
 // field H [A/m] of dipole mj at displacement r_vec from it (docs/physics.md §3.5, mutual model).
@@ -77,10 +104,11 @@ inline double head_to_tail_k(double mi, double mj) {
 // the head-to-tail force k/r^4 [N] and the depth of its energy well 2 mu_0 m_i m_j/(4 pi r^3)
 // [J] at centre distance r (docs/physics.md §3.4)
 inline double head_to_tail_force(double mi, double mj, double r) {
-  return head_to_tail_k(mi, mj) / std::pow(r, 4);
+  const double r2 = r * r;
+  return head_to_tail_k(mi, mj) / (r2 * r2);
 }
 inline double head_to_tail_energy(double mi, double mj, double r) {
-  return 2.0 * phys::mu_0 / (4.0 * phys::pi) * mi * mj / std::pow(r, 3);
+  return 2.0 * phys::mu_0 / (4.0 * phys::pi) * mi * mj / (r * r * r);
 }
 
 // the largest dipole force between two moments of magnitude m_ref at distance r is the

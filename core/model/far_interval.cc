@@ -106,7 +106,12 @@ void derive_far_interval(Model& m, int every, double split_rel, double skin_rel)
   m.far_split_by.clear();
   m.far_every_by.clear();
   m.far_skin_by.clear();
+  m.dipole_pair_k = 0;
   if (!m.on.dipole) return;
+  // fixed moments of one size: the pair force's prefactor is the same for every pair
+  if (!m.on.mutual_dipole && !m.moment.empty() &&
+      std::all_of(m.moment.begin(), m.moment.end(), [&](double x) { return x == m.moment[0]; }))
+    m.dipole_pair_k = laws::kDipoleForceConst * m.moment[0] * m.moment[0];
   const FarPairSpeed sp = far_pair_speed(m);
   m.far_pair_speed = sp.v;
   m.far_pair_speed_by = sp.why;

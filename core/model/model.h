@@ -155,6 +155,9 @@ struct Model {
   double dipole_split = 0;  // centre distance [m]; 0 = no near part (every pair far)
   int dipole_far_every = 1;
   double dipole_far_error = 0;
+  // 3 mu_0 m_i m_j/(4 pi) [N m^4], the dipole force's prefactor of every pair when all
+  // moments are fixed along the field and equal (one bead size); 0 otherwise (terms/dipole.h)
+  double dipole_pair_k = 0;
   // extra skin of the far list [m]: it is checked at every near rebuild and rebuilt only
   // when a particle moved more than far_skin_extra/2 since its build (neighbor.cc)
   double far_skin_extra = 0;

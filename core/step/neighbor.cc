@@ -98,16 +98,19 @@ void build_pair_list(const Model& m, State& s, PairList& list, double extra) {
   // gather neighbours of each i over the stencil, with image shifts. the stencil reaches
   // ceil(reach / cell) cells each way, so a box narrower than the reach yields several
   // images of the same j (and of i itself), each with its own shift
+  // half: each pair in the row of its lower id only (fixed-moment far pass)
+  const bool half = far_list_is_half(m);
   for (int i = 0; i < n; ++i) {
     int ix, iy, iz;
     g.cell_of(s.x[i], ix, iy, iz);
     const Vec3 xi = s.x[i];
     const double ri = s.props.radius[i] + extra + m.skin;
+    const int id_i = s.id[i];
     const int begin = list.size();
     g.for_each_stencil_cell(ix, iy, iz, [&](int c, int shx, int shy) {
       const Vec3 shift(shx * m.lx, shy * m.ly, 0.0);
       for (int j = s.cell_head[c]; j >= 0; j = s.cell_next[j]) {
-        if (j == i && shx == 0 && shy == 0) continue;
+        if (half ? s.id[j] <= id_i : (j == i && shx == 0 && shy == 0)) continue;
         const double rc = ri + s.props.radius[j];
         if ((xi - s.x[j] - shift).squaredNorm() >= rc * rc) continue;
         list.j.push_back(j);

@@ -14,9 +14,15 @@ class ThreadPool;
 // each particle (s.wrap_sx, s.wrap_sy) for the history carry-over of the next build.
 void wrap_positions(const Model& m, State& s, ThreadPool* pool = nullptr);
 
-// builds the FULL list `list` (rows and entries are storage indices, both directions)
-// with every pair whose centre distance is below reach(i, j) + skin, where reach = a_i +
-// a_j + extra. entries of each i are sorted by (id of j, sx, sy). the far (dipole) list.
+// the far list holds each pair once (row of the lower id) when only the far dipole pass
+// reads it: fixed moments. the mutual moments' field sums read it from both sides.
+inline bool far_list_is_half(const Model& m) { return m.on.dipole && !m.on.mutual_dipole; }
+
+// builds the list `list` (rows and entries are storage indices) with every pair whose
+// centre distance is below reach(i, j) + skin, where reach = a_i + a_j + extra. entries of
+// each i are sorted by (id of j, sx, sy). the far (dipole) list: FULL (both directions),
+// or, when far_list_is_half(m), only the entries whose partner has a higher id (a bead's
+// own periodic images are left out: their forces cancel, terms/dipole.h).
 void build_pair_list(const Model& m, State& s, PairList& list, double extra);
 
 // builds the HALF near list s.near (state.h) in the spatial order of the cells (s.slot_id)

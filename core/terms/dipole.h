@@ -45,22 +45,48 @@ struct MagneticDipole {
     return 4 * laws::head_to_tail_force(mom, mom, r) / r;
   }
 
+  // the pair's prefactor 3 mu_0 |m_i| |m_j|/(4 pi) with fixed moments (all along the field)
+  static double aligned_k(const Model& m, double mom_i, double mom_j) {
+    return m.dipole_pair_k > 0 ? m.dipole_pair_k : laws::kDipoleForceConst * mom_i * mom_j;
+  }
+
+  // the near part: one division (1/r from the loop's r), no square root of its own
   template <bool kRot>
   [[gnu::always_inline]] static void add(const PairCtx& c, Pair& p, PairOut& out) {
     const double rs = c.m.dipole_split;
     if (p.r2 >= rs * rs) return;
     const double inv_r = 1.0 / p.r;  // the loop sets p.r for terms beyond contact
-    out.f += laws::dipole_force_unit(c.mom[p.p], c.mom[p.q], p.d * inv_r, inv_r);
+    if (c.m.on.mutual_dipole) {
+      out.f += laws::dipole_force_r(c.mom[p.p], c.mom[p.q], p.d, inv_r);
+    } else {
+      // fixed moments along the field: |m_i| |m_j| = m_i.m_j
+      const double k = c.m.dipole_pair_k > 0 ? c.m.dipole_pair_k
+                                             : laws::kDipoleForceConst * c.mom[p.p].dot(c.mom[p.q]);
+      out.f += laws::dipole_force_aligned(c.m.mag.dir, k, p.d, inv_r);
+    }
   }
 
-  // the far part into s.f_far, each pair once (Newton's third law): the full far list's
-  // rows are sorted by the partner's id, so the partners of higher id are a row's tail; a bead's
-  // own periodic images pull it both ways equally (the force is odd in r_ij, equal moments) and are
-  // skipped. serial, in row order: the same bits for any thread count.
+  // the far part into s.f_far, each pair once (Newton's third law): the far list's rows
+  // are sorted by the partner's id, so the partners of higher id are a row's tail (the
+  // whole row when the list holds only those, neighbor.h far_list_is_half); a bead's own
+  // periodic images pull it both ways equally (the force is odd in r_ij, equal moments)
+  // and are skipped. serial, in row order: the same bits for any thread count.
   static void far_pass(const Model& m, State& s) {
+    if (m.on.mutual_dipole)
+      far_rows<false>(m, s);
+    else
+      far_rows<true>(m, s);
+  }
+
+ private:
+  // kAligned: fixed moments along the field (dipole_force_aligned, the scalar moments);
+  // else the general law on the moment vectors. one square root and one division a pair.
+  template <bool kAligned>
+  static void far_rows(const Model& m, State& s) {
     const PairList& L = s.far;
     const double rs2 = m.dipole_split * m.dipole_split;
     const double rc2 = m.dipole_cutoff * m.dipole_cutoff;
+    const Vec3 e = m.mag.dir;
     std::fill(s.f_far.begin(), s.f_far.end(), Vec3::Zero());
     // rows by particle id, and a row's entries sorted by the partner's id: the same
     // additions in the same order in any storage order (core/step/particle_order.h)
@@ -72,6 +98,7 @@ struct MagneticDipole {
                                             [&](int pid, int j) { return pid < s.id[j]; }) -
                            row);
       const Vec3 xi = s.x[i], mi = s.m[i];
+      const double mom_i = s.props.moment[i];
       Vec3 fi = Vec3::Zero();
       for (int k = first; k < L.offset[i + 1]; ++k) {
         const int j = L.j[k];
@@ -79,7 +106,11 @@ struct MagneticDipole {
         const double r2 = d.squaredNorm();
         if (r2 < rs2 || r2 >= rc2) continue;
         const double inv_r = 1.0 / std::sqrt(r2);
-        const Vec3 f = laws::dipole_force_unit(mi, s.m[j], d * inv_r, inv_r);
+        Vec3 f;
+        if constexpr (kAligned)
+          f = laws::dipole_force_aligned(e, aligned_k(m, mom_i, s.props.moment[j]), d, inv_r);
+        else
+          f = laws::dipole_force_r(mi, s.m[j], d, inv_r);
         fi += f;
         s.f_far[j] -= f;
       }
