@@ -65,6 +65,81 @@ void sort_row(const State& s, PairList& l, int begin, int end) {
   }
 }
 
+// the rows of build_pair_list in a box at most twice the reach wide in x and y, where
+// the cell stencil spans the whole cross-section anyway: the candidates of i are the
+// particles of the z slabs (one reach high) next to its own, taken in increasing id
+// (three id-ordered slabs merged), each with the periodic images (sx, then sy,
+// increasing) that come within the pair's reach. the rows come out in entry_key order
+// without a sort, and hold exactly the cell search's entries (the same distance test).
+// scratch: s.cell_start (slab offsets), s.cell_next (members), s.cell_head (cursors).
+void build_rows_by_slabs(const Model& m, State& s, PairList& list, double extra, double reach,
+                         bool half) {
+  const int n = m.n;
+  double zmin = s.x[0].z(), zmax = zmin;
+  for (int i = 1; i < n; ++i) {
+    zmin = std::min(zmin, s.x[i].z());
+    zmax = std::max(zmax, s.x[i].z());
+  }
+  // a hair wider than the reach: a pair within reach is never two slabs apart by round-off
+  const double width = reach * (1 + 1e-9);
+  const int nslab = std::max(1, static_cast<int>((zmax - zmin) / width) + 1);
+  auto slab_of = [&](double z) {
+    return std::clamp(static_cast<int>((z - zmin) / width), 0, nslab - 1);
+  };
+  s.cell_start.assign(nslab + 1, 0);
+  s.cell_next.resize(n);
+  for (int i = 0; i < n; ++i) ++s.cell_start[slab_of(s.x[i].z()) + 1];
+  for (int b = 0; b < nslab; ++b) s.cell_start[b + 1] += s.cell_start[b];
+  s.cell_head.assign(s.cell_start.begin(), s.cell_start.end() - 1);
+  for (int id = 0; id < n; ++id) {
+    const int i = s.index_of[id];
+    s.cell_next[s.cell_head[slab_of(s.x[i].z())]++] = i;
+  }
+  for (int i = 0; i < n; ++i) {
+    const Vec3 xi = s.x[i];
+    const double ri = s.props.radius[i] + extra + m.skin;
+    const int id_i = s.id[i];
+    const int own = slab_of(xi.z());
+    // cursors into the (up to) three slabs own - 1, own, own + 1
+    int at[3], end[3];
+    for (int q = 0; q < 3; ++q) {
+      const int b = own - 1 + q;
+      at[q] = end[q] = 0;
+      if (b >= 0 && b < nslab) at[q] = s.cell_start[b], end[q] = s.cell_start[b + 1];
+    }
+    for (;;) {
+      int pick = -1, pick_id = 0;
+      for (int q = 0; q < 3; ++q)
+        if (at[q] < end[q]) {
+          const int c = s.id[s.cell_next[at[q]]];
+          if (pick < 0 || c < pick_id) pick = q, pick_id = c;
+        }
+      if (pick < 0) break;
+      const int j = s.cell_next[at[pick]++];
+      if (half && pick_id <= id_i) continue;
+      const double rc = ri + s.props.radius[j];
+      const double dz = xi.z() - s.x[j].z();
+      if (dz * dz >= rc * rc) continue;
+      // the images whose x and y offsets are within rc: a superset, tested exactly below
+      const double dx = xi.x() - s.x[j].x(), dy = xi.y() - s.x[j].y();
+      const int sx0 = static_cast<int>(std::floor((dx - rc) / m.lx));
+      const int sx1 = static_cast<int>(std::ceil((dx + rc) / m.lx));
+      const int sy0 = static_cast<int>(std::floor((dy - rc) / m.ly));
+      const int sy1 = static_cast<int>(std::ceil((dy + rc) / m.ly));
+      for (int shx = sx0; shx <= sx1; ++shx)
+        for (int shy = sy0; shy <= sy1; ++shy) {
+          if (j == i && shx == 0 && shy == 0) continue;
+          const Vec3 shift(shx * m.lx, shy * m.ly, 0.0);
+          if ((xi - s.x[j] - shift).squaredNorm() >= rc * rc) continue;
+          list.j.push_back(j);
+          list.sx.push_back(static_cast<int8_t>(shx));
+          list.sy.push_back(static_cast<int8_t>(shy));
+        }
+    }
+    list.offset[i + 1] = list.size();
+  }
+}
+
 }  // namespace
 
 void build_pair_list(const Model& m, State& s, PairList& list, double extra) {
@@ -73,6 +148,13 @@ void build_pair_list(const Model& m, State& s, PairList& list, double extra) {
   list.cutoff = reach;
   list.clear_entries();
   list.offset.assign(n + 1, 0);
+  // half: each pair in the row of its lower id only (fixed-moment far pass)
+  const bool half = far_list_is_half(m);
+  if (n > 0 && 2 * reach >= m.lx && 2 * reach >= m.ly) {
+    build_rows_by_slabs(m, s, list, extra, reach, half);
+    ++list.builds;
+    return;
+  }
 
   // bin particles into cells (linked cells; scratch kept in the state). cells of half the
   // reach (not below the near list's reach, whose grid size the scratch is reserved for)
@@ -98,8 +180,6 @@ void build_pair_list(const Model& m, State& s, PairList& list, double extra) {
   // gather neighbours of each i over the stencil, with image shifts. the stencil reaches
   // ceil(reach / cell) cells each way, so a box narrower than the reach yields several
   // images of the same j (and of i itself), each with its own shift
-  // half: each pair in the row of its lower id only (fixed-moment far pass)
-  const bool half = far_list_is_half(m);
   for (int i = 0; i < n; ++i) {
     int ix, iy, iz;
     g.cell_of(s.x[i], ix, iy, iz);

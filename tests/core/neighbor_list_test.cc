@@ -124,6 +124,40 @@ TEST(NeighborList, MatchesBruteForceWithPeriodicImages) {
   }
 }
 
+TEST(NeighborList, FixedMomentFarListHoldsEachPairOnceInTheLowerIdsRow) {
+  // fixed moments (the far pass alone reads the far list): each row holds exactly the
+  // brute-force images whose partner has a higher id, in (j, sx, sy) order, and no self
+  // images; in large boxes (cell search) and in boxes below twice the reach (z slabs)
+  const BoxCase cases[] = {
+      {"large box, far reach", 300, 10, 10, 6, 0.3, 1.5},
+      {"narrow column, dipole reach", 300, 5, 5, 60, 0.0, 2.3},
+      {"box narrower than the reach", 40, 1.3, 0.8, 10, 0.4, 0.5},
+      {"box far below the reach", 12, 0.6, 0.45, 6, 0.2, 2.0},
+  };
+  uint64_t seed = 51;
+  for (const BoxCase& c : cases) {
+    Rng rng(seed++);
+    const double a = 0.5e-6;
+    Model m = box_model(c.n, c.lx_rel * 2 * a, c.ly_rel * 2 * a, a, c.spread, 0.1, rng);
+    m.on.dipole = true;  // moments fixed along the field (no mutual model)
+    ASSERT_TRUE(far_list_is_half(m));
+    State s = random_state(m, c.h_rel * 2 * a, rng);
+    const double extra = c.extra_rel * 2 * a;
+    PairList list;
+    build_pair_list(m, s, list, extra);
+    int total = 0;
+    for (int i = 0; i < m.n; ++i) {
+      std::vector<Key> want;
+      for (const Key& k : brute(m, s, i, extra))
+        if (std::get<0>(k) > i) want.push_back(k);
+      ASSERT_EQ(listed(list, i), want) << c.name << ", particle " << i;
+      total += static_cast<int>(want.size());
+    }
+    EXPECT_EQ(list.size(), total) << c.name;
+    EXPECT_GT(total, m.n / 2) << c.name;
+  }
+}
+
 TEST(NeighborList, HalfNearListHoldsEachPairImageOnce) {
   // the near list (spatial order, each pair image once) seen from both sides equals the
   // brute-force full list; entries of slot p have partners q > p or p's own images with
