@@ -80,9 +80,12 @@ void build_rows_by_slabs(const Model& m, State& s, PairList& list, double extra,
     zmin = std::min(zmin, s.x[i].z());
     zmax = std::max(zmax, s.x[i].z());
   }
-  // a hair wider than the reach: a pair within reach is never two slabs apart by round-off
-  const double width = reach * (1 + 1e-9);
-  const int nslab = std::max(1, static_cast<int>((zmax - zmin) / width) + 1);
+  // a hair wider than the reach: a pair within reach is never two slabs apart by round-off.
+  // at most n slabs (a bead far off in z must not size the scratch), wider if need be
+  double width = reach * (1 + 1e-9);
+  const double span = (zmax - zmin) / width;
+  const int nslab = span < n ? static_cast<int>(span) + 1 : n;
+  if (span >= n) width = std::max(width, (zmax - zmin) / nslab * (1 + 1e-9));
   auto slab_of = [&](double z) {
     return std::clamp(static_cast<int>((z - zmin) / width), 0, nslab - 1);
   };
