@@ -7,6 +7,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "core/step/neighbor.h"
 #include "core/step/particle_order.h"
 
 namespace magfilt {
@@ -342,6 +343,7 @@ void restore_checkpoint(const Model& m, std::string_view b, State& s, RunProgres
   const ParticleProps& pp = s.props;
   s.slot_of.resize(n);
   for (int q = 0; q < n; ++q) s.slot_of[s.slot_id[q]] = q;
+  if (!s.near.offset.empty()) index_partners(s.near, n, s.cell_next);
   PairScratch& w = s.pair;
   w.hot.resize(n);
   for (int q = 0; q < n; ++q) {

@@ -91,6 +91,10 @@ struct BodyRange<std::tuple<T...>> {
 
 using BodyFn = void (*)(const Model&, State&, double, bool, int, int, double&);
 
+// particles per block of the first pass: their state (~0.3 kB each) stays in a core's L2
+// cache from the integrator's kick to the slots' gather
+constexpr int kPassBlock = 1024;
+
 BodyFn body_fn(const Model& m) {
   using D = terms::Dispatch<terms::BodyTerms, 0, BodyRange<std::tuple<>>>;
   return D::pick(terms::active_mask<terms::BodyTerms>(m), 0);
@@ -104,42 +108,63 @@ void compute_far_forces(const Model& m, State& s, ThreadPool*) {
   terms::MagneticDipole::far_pass(m, s);
 }
 
-void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool* pool) {
+void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool* pool,
+                    const StepEnds* ends) {
+  const int n = m.n;
+  auto* const open = ends ? ends->open : nullptr;
+  auto* const close = ends ? ends->close : nullptr;
   // the far dipole part at its interval, held between; none when every pair within the
   // cut-off is in the near list (split at the cut-off)
-  if (m.on.dipole && m.dipole_split < m.dipole_cutoff &&
-      (m.dipole_far_every <= 1 || (s.step % m.dipole_far_every == 0 && s.far_step != s.step))) {
+  const bool far_due =
+      m.on.dipole && m.dipole_split < m.dipole_cutoff &&
+      (m.dipole_far_every <= 1 || (s.step % m.dipole_far_every == 0 && s.far_step != s.step));
+  // the particles move within the first pass when nothing in it reads another particle's
+  // position: the far part reads them all, and a slot gathers another storage index's
+  // unless the state is stored in the slots' order
+  const bool open_in_pass = open && !far_due && s.slots_are_storage;
+  if (open && !open_in_pass) for_particles(pool, n, [&](int b, int e) { open(m, s, b, e); });
+  if (far_due) {
     compute_far_forces(m, s, pool);
     s.far_step = s.step;
   }
   const BodyFn body_terms = body_fn(m);
+  // one pass over the particles (body terms, walls, the held far part, the slots) in
+  // blocks that stay in the cache, then one over the pair rows, which completes each
+  // particle's force as its row ends (close finishes it there)
+  auto first = [&](int begin, int end, double& ov) {
+    for (int b = begin; b < end; b += kPassBlock) {
+      const int e = std::min(end, b + kPassBlock);
+      if (open_in_pass) open(m, s, b, e);
+      body_terms(m, s, dt, commit, b, e, ov);
+      gather_slots(m, s, b, e);
+    }
+  };
   // the threaded loop needs the per-entry results (sized for numerics.threads > 1)
-  if (!pool || pool->chunks_for(m.n) <= 1 || s.pair.ef.size() != s.near.j.size()) {
+  if (!pool || pool->chunks_for(n) <= 1 || s.pair.ef.size() != s.near.j.size()) {
     double ov = 0;
-    body_terms(m, s, dt, commit, 0, m.n, ov);
-    gather_slots(m, s, 0, m.n);
-    pair_rows(m, s, dt, commit, true, 0, m.n, ov);
-    add_slot_sums(m, s, 0, m.n);
+    first(0, n, ov);
+    pair_rows(m, s, dt, commit, 0, n, ov, close);
     s.max_overlap_rel = ov;
     return;
   }
-  // three passes over fixed chunks (any thread takes any chunk): per-particle terms and
-  // the slots; the pair rows; the pair sums in the serial scatter's order (pair_loop.cc).
-  // the largest overlap is reduced per chunk (max is exact: order does not matter)
+  // threads: the first pass in chunks (any thread takes any chunk); the pair rows in one
+  // block per thread (few slots of a block are reached from the block before); those
+  // slots' sums in the order one block adds them (pair_loop.cc). the largest overlap is
+  // reduced per chunk (max is exact: order does not matter)
   PartSlot* slot = pool->chunk_slots();
-  auto first = [&](int chunk, int begin, int end) {
+  auto chunk_first = [&](int chunk, int begin, int end) {
     slot[chunk].value = 0;
-    body_terms(m, s, dt, commit, begin, end, slot[chunk].value);
-    gather_slots(m, s, begin, end);
+    first(begin, end, slot[chunk].value);
   };
-  pool->for_chunks(m.n, first);
-  const int chunks = pool->chunks_for(m.n);
-  auto rows = [&](int chunk, int begin, int end) {
-    pair_rows(m, s, dt, commit, false, begin, end, slot[chunk].value);
+  pool->for_chunks(n, chunk_first);
+  const int chunks = pool->chunks_for(n);
+  const int per_block = std::max(kMinItemsPerThread, n / pool->threads());
+  auto rows = [&](int block, int begin, int end) {
+    pair_rows(m, s, dt, commit, begin, end, slot[block].value, close);
   };
-  pool->for_chunks(m.n, rows);
-  auto reduce = [&](int, int begin, int end) { reduce_pairs(m, s, begin, end); };
-  pool->for_chunks(m.n, reduce);
+  pool->for_chunks(n, rows, per_block);
+  auto reduce = [&](int, int begin, int end) { reduce_pairs(m, s, begin, end, close); };
+  pool->for_chunks(n, reduce, per_block);
   double ov = 0;
   for (int c = 0; c < chunks; ++c) ov = std::max(ov, slot[c].value);
   s.max_overlap_rel = ov;

@@ -10,11 +10,24 @@ namespace magfilt {
 
 class ThreadPool;
 
+// the per-particle work of an integrator run inside the force stage's own passes, so the
+// state streams through memory fewer times (integrate_verlet.h): open(m, s, begin, end)
+// advances storage indices [begin, end) before their forces are evaluated (it may move
+// them: it runs before anything reads another particle's position); close(m, s, i) is
+// called once per particle as soon as its force and torque are complete. both must touch
+// only the particles they are given.
+struct StepEnds {
+  void (*open)(const Model&, State&, int, int) = nullptr;
+  void (*close)(const Model&, State&, int) = nullptr;
+};
+
 // computes s.f (and s.torque with rotation) at the current s.x, s.v, s.omega, on the
 // caller's pool (nullptr: this thread). commit_history == false evaluates without
-// changing per-contact history (predictors). bit-identical for any pool size.
+// changing per-contact history (predictors). with ends: ends->open first moves the
+// particles, ends->close finishes each one after its forces (a whole velocity Verlet step
+// in two passes over the state). bit-identical for any pool size and storage order.
 void compute_forces(const Model& m, State& s, double dt, bool commit_history,
-                    ThreadPool* pool = nullptr);
+                    ThreadPool* pool = nullptr, const StepEnds* ends = nullptr);
 
 // the far dipole part (terms/dipole.h) into s.f_far at the current positions and moments.
 void compute_far_forces(const Model& m, State& s, ThreadPool* pool = nullptr);

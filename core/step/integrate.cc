@@ -11,6 +11,7 @@
 
 #include "core/laws/contact.h"
 #include "core/step/force_stage.h"
+#include "core/step/integrate_verlet.h"
 #include "core/step/parallel.h"
 #include "core/step/particle_order.h"
 
@@ -57,32 +58,15 @@ namespace {
 // per-particle updates, chunked over the caller's pool (bit-identical for any count)
 template <class Eval>
 void velocity_verlet(const Model& m, State& s, ThreadPool* pool, Eval&& eval) {
-  const double h = 0.5 * m.dt;
-  for_particles(pool, m.n, [&](int begin, int end) {
-    for (int i = begin; i < end; ++i) {
-      s.v[i] += h * s.props.inv_mass[i] * s.f[i];
-      s.x[i] += m.dt * s.v[i];
-    }
-    if (m.on.rotation)
-      for (int i = begin; i < end; ++i) s.omega[i] += h * s.props.inv_inertia[i] * s.torque[i];
-  });
+  for_particles(pool, m.n, [&](int begin, int end) { verlet_open(m, s, begin, end); });
   eval();
   for_particles(pool, m.n, [&](int begin, int end) {
-    if (m.on.drag) {
-      // v+ = v_h + (h/m)(F_other + c (u - v+)), with F_other + c u = f + c v_h
-      for (int i = begin; i < end; ++i) {
-        const double c = s.props.drag_coef[i], g = h * s.props.inv_mass[i] * c;
-        const Vec3 vh = s.v[i];
-        s.v[i] = (vh + h * s.props.inv_mass[i] * (s.f[i] + c * vh)) / (1 + g);
-        s.f[i] -= c * (s.v[i] - vh);  // the drag at the new velocity
-      }
-    } else {
-      for (int i = begin; i < end; ++i) s.v[i] += h * s.props.inv_mass[i] * s.f[i];
-    }
-    if (m.on.rotation)
-      for (int i = begin; i < end; ++i) s.omega[i] += h * s.props.inv_inertia[i] * s.torque[i];
+    for (int i = begin; i < end; ++i) verlet_close(m, s, i);
   });
 }
+
+// the same step with both halves inside the force stage's passes (force_stage.h StepEnds)
+constexpr StepEnds kVerletEnds{&verlet_open, &verlet_close};
 
 // the phi functions of the exponential update at z = dt/tau: phi1 = (1 - e^-z)/z,
 // phi2 = (z - 1 + e^-z)/z^2 (-> 1 and 1/2 as z -> 0), and 1 - e^-z; the series below
@@ -255,7 +239,7 @@ void integrate_step(const Model& m, State& s, ThreadPool* pool) {
       if (m.exact_drag)
         velocity_verlet_exact_drag(m, s, pool, dem);
       else
-        velocity_verlet(m, s, pool, dem);
+        compute_forces(m, s, m.dt, true, pool, &kVerletEnds);
       break;
     case IntegratorKind::kEuler:
       euler(m, s, dem);

@@ -80,6 +80,25 @@ Vec3 carried_spring(const State& s, int a, int b, int sx, int sy) {
 
 }  // namespace
 
+void index_partners(PairList& L, int n, std::vector<int>& scratch) {
+  // entries by partner, in increasing entry order, and the first row reaching each slot
+  // (pair_loop.cc pair_rows, reduce_pairs)
+  const int entries = L.size();
+  L.rev_offset.assign(n + 1, 0);
+  L.first_row.assign(n, n);
+  for (int p = 0; p < n; ++p)
+    for (int k = L.offset[p]; k < L.offset[p + 1]; ++k) {
+      const int q = L.j[k];
+      ++L.rev_offset[q + 1];
+      L.first_row[q] = std::min(L.first_row[q], p);
+    }
+  for (int q = 0; q < n; ++q) L.rev_offset[q + 1] += L.rev_offset[q];
+  L.rev_k.resize(entries);
+  scratch.resize(n);
+  std::copy(L.rev_offset.begin(), L.rev_offset.end() - 1, scratch.begin());
+  for (int k = 0; k < entries; ++k) L.rev_k[scratch[L.j[k]]++] = k;
+}
+
 void build_near_list(const Model& m, State& s, ThreadPool* pool, bool resort) {
   const int n = m.n;
   PairList& L = s.near;
@@ -116,7 +135,11 @@ void build_near_list(const Model& m, State& s, ThreadPool* pool, bool resort) {
     for (int p = 0; p < n; ++p) s.slot_id[p] = p;
   }
   s.slot_of.resize(n);
-  for (int p = 0; p < n; ++p) s.slot_of[s.slot_id[p]] = p;
+  s.slots_are_storage = true;
+  for (int p = 0; p < n; ++p) {
+    s.slot_of[s.slot_id[p]] = p;
+    s.slots_are_storage = s.slots_are_storage && s.slot_id[p] == p;
+  }
 
   // slots: the constants by slot, and the positions of this build
   w.hot.resize(n);
@@ -201,13 +224,7 @@ void build_near_list(const Model& m, State& s, ThreadPool* pool, bool resort) {
   }
   const int entries = L.size();
 
-  // entries by partner, in increasing entry order (pair_loop.cc reduce_pairs)
-  L.rev_offset.assign(n + 1, 0);
-  for (int k = 0; k < entries; ++k) ++L.rev_offset[L.j[k] + 1];
-  for (int q = 0; q < n; ++q) L.rev_offset[q + 1] += L.rev_offset[q];
-  L.rev_k.resize(entries);
-  std::copy(L.rev_offset.begin(), L.rev_offset.end() - 1, s.cell_next.begin());
-  for (int k = 0; k < entries; ++k) L.rev_k[s.cell_next[L.j[k]]++] = k;
+  index_partners(L, n, s.cell_next);
 
   // per-entry and per-slot scratch of the pair loop (sized within the reservation)
   if (m.threads > 1 || !w.ef.empty()) {

@@ -150,6 +150,7 @@ void reserve_lists(const Model& m, State& s) {
   s.near.offset.reserve(n + 1);
   s.far.offset.reserve(n + 1);
   s.near.rev_offset.reserve(n + 1);
+  s.near.first_row.reserve(n);
   s.near.rev_k.reserve(near);
   s.slot_id.reserve(n);
   s.carry_off.reserve(n + 1);

@@ -27,6 +27,11 @@ void build_pair_list(const Model& m, State& s, PairList& list, double extra);
 // is re-sorted into the list's spatial order first (particle_order.h), slot == index.
 void build_near_list(const Model& m, State& s, ThreadPool* pool = nullptr, bool resort = false);
 
+// the near list's entries by partner (rev_offset, rev_k) and the first row reaching each
+// slot (first_row), from its rows (state.h PairList); build_near_list and a restored
+// checkpoint call it. scratch: n ints.
+void index_partners(PairList& near, int n, std::vector<int>& scratch);
+
 // the tangential spring of the contact of particles (ids) i and j, seen from i (zero when
 // they are not in contact); for tests and diagnostics, O(list size).
 Vec3 contact_spring(const State& s, int i, int j);

@@ -1,10 +1,13 @@
 // pair_loop.cc: the near pair loop (pair_loop.h). every list entry is one pair image
 // (half list): the terms give the force F on the row particle i, the partner j receives
 // -F and the torques -a_i (n x F_t), -a_j (n x F_t).
-// thread-count independence: a serial scatter adds to the slot sum of particle q first
-// -F_k of every entry k whose partner is q, in increasing k (rows before q, then q's own
-// periodic self-images), then q's own row sum. the threaded loop stores F_k and the row
-// sums and adds them in exactly that order (reduce_pairs), so both give the same bits.
+// thread-count independence: the slot sum of particle q is, in this order, -F_k of every
+// entry k whose partner is q, in increasing k (rows before q, then q's own periodic
+// self-images), then q's own row sum. the rows run in blocks (one per thread, in the
+// list's spatial order); a block adds at once the entries whose partner it holds and that
+// no earlier row reaches, and keeps the others (the first slots of a block, within reach
+// of the block before) per entry; reduce_pairs adds those in the same order. one block
+// or many: the same additions in the same order, the same bits.
 #include "core/step/pair_loop.h"
 
 #include <algorithm>
@@ -41,10 +44,11 @@ struct Rows<std::tuple<T...>, kRot> {
                std::is_same_v<T, terms::MagneticDipole>));
   static constexpr bool kTorque = kRot != 0 && (... || std::is_same_v<T, terms::ContactTangential>);
 
-  static void run(const Model& m, State& s, double dt, bool commit, bool scatter, int begin,
-                  int end, double& max_overlap) {
+  static void run(const Model& m, State& s, double dt, bool commit, int begin, int end,
+                  double& max_overlap, void (*close)(const Model&, State&, int)) {
     PairList& L = s.near;
     PairScratch& w = s.pair;
+    const int* first = L.first_row.data();
     const terms::PairCtx c{m, w.hot.data(), w.mom.data(), L.hist.data(), dt, commit};
     double max_ov = max_overlap;
     for (int p = begin; p < end; ++p) {
@@ -66,7 +70,7 @@ struct Rows<std::tuple<T...>, kRot> {
         max_ov = std::max(max_ov, o.overlap_rel);
         fi += o.f;
         if constexpr (kTorque) ti -= si.a * o.c;
-        if (scatter) {
+        if (e.q < end && first[e.q] >= begin) {
           w.f[e.q] -= o.f;
           if constexpr (kTorque) w.t[e.q] -= e.aj * o.c;
         } else {
@@ -74,19 +78,27 @@ struct Rows<std::tuple<T...>, kRot> {
           if constexpr (kTorque) w.ec[k] = o.c;
         }
       }
-      if (scatter) {
-        w.f[p] += fi;
-        if constexpr (kTorque) w.t[p] += ti;
-      } else {
+      if (first[p] < begin) {  // reached from the block before: reduce_pairs
         w.own_f[p] = fi;
         if constexpr (kTorque) w.own_t[p] = ti;
+        continue;
       }
+      // every entry reaching p has been added: p's sum is complete
+      const int i = s.slot_id[p];
+      s.f[i] += w.f[p] + fi;
+      w.f[p].setZero();
+      if constexpr (kTorque) {
+        s.torque[i] += w.t[p] + ti;
+        w.t[p].setZero();
+      }
+      if (close) close(m, s, i);
     }
     max_overlap = max_ov;
   }
 };
 
-using RowsFn = void (*)(const Model&, State&, double, bool, bool, int, int, double&);
+using RowsFn = void (*)(const Model&, State&, double, bool, int, int, double&,
+                        void (*)(const Model&, State&, int));
 
 struct RowsTable {
   template <class Subset, int kExtra>
@@ -97,23 +109,21 @@ struct RowsTable {
 
 }  // namespace
 
-void pair_rows(const Model& m, State& s, double dt, bool commit, bool scatter, int begin, int end,
-               double& max_overlap) {
+void pair_rows(const Model& m, State& s, double dt, bool commit, int begin, int end,
+               double& max_overlap, void (*close)(const Model&, State&, int)) {
   const unsigned mask = terms::active_mask<terms::PairTerms>(m);
   const unsigned rot = m.on.rotation ? 1 : 0;
-  terms::Dispatch<terms::PairTerms, 1, RowsTable>::pick(mask, rot)(m, s, dt, commit, scatter, begin,
-                                                                   end, max_overlap);
+  terms::Dispatch<terms::PairTerms, 1, RowsTable>::pick(mask, rot)(m, s, dt, commit, begin, end,
+                                                                   max_overlap, close);
 }
 
-void reduce_pairs(const Model& m, State& s, int begin, int end) {
+void reduce_pairs(const Model& m, State& s, int begin, int end,
+                  void (*close)(const Model&, State&, int)) {
   const PairList& L = s.near;
-  const PairScratch& w = s.pair;
+  PairScratch& w = s.pair;
   const bool torque = m.on.rotation && m.on.tangential;
-  // by storage index: each thread writes a contiguous range of s.f and s.torque (in slot
-  // order the indices are scattered unless the storage is spatial, and two threads would
-  // share their cache lines)
-  for (int id = begin; id < end; ++id) {
-    const int q = s.slot_of[id];
+  for (int q = begin; q < end; ++q) {
+    if (L.first_row[q] >= begin) continue;  // completed by its block's rows
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
     const double a = w.hot[q].a;
     for (int r = L.rev_offset[q]; r < L.rev_offset[q + 1]; ++r) {
@@ -121,26 +131,10 @@ void reduce_pairs(const Model& m, State& s, int begin, int end) {
       f -= w.ef[k];
       if (torque) t -= a * w.ec[k];
     }
-    f += w.own_f[q];
-    s.f[id] += f;
-    if (torque) {
-      t += w.own_t[q];
-      s.torque[id] += t;
-    }
-  }
-}
-
-void add_slot_sums(const Model& m, State& s, int begin, int end) {
-  PairScratch& w = s.pair;
-  const bool torque = m.on.rotation && m.on.tangential;
-  for (int q = begin; q < end; ++q) {
-    const int id = s.slot_id[q];
-    s.f[id] += w.f[q];
-    w.f[q].setZero();
-    if (torque) {
-      s.torque[id] += w.t[q];
-      w.t[q].setZero();
-    }
+    const int i = s.slot_id[q];
+    s.f[i] += f + w.own_f[q];
+    if (torque) s.torque[i] += t + w.own_t[q];
+    if (close) close(m, s, i);
   }
 }
 

@@ -14,18 +14,20 @@ class ThreadPool;
 // for slots [begin, end) (pair_loop.cc).
 void gather_slots(const Model& m, State& s, int begin, int end);
 
-// rows [begin, end) of the near list. scatter == true (one thread): the force of each
-// entry goes to both partners' slot sums s.pair.f, s.pair.t at once. scatter == false
-// (threads): per-entry results into s.pair.ef, ec and the rows' own sums into own_f,
-// own_t, for reduce_pairs(). raises max_overlap.
-void pair_rows(const Model& m, State& s, double dt, bool commit, bool scatter, int begin, int end,
-               double& max_overlap);
+// rows [begin, end) of the near list, one block of a pass (any partition of [0, n) into
+// blocks gives the same bits). the force of an entry goes to its partner's slot sum
+// s.pair.f, t at once when the partner q is in the block and no row before the block
+// reaches it (s.near.first_row[q] >= begin); else it is kept per entry (s.pair.ef, ec)
+// for reduce_pairs(), with the row's own sum (own_f, own_t). a slot whose sum the block
+// completes is added to s.f, s.torque of its particle, and close (when given) finishes it.
+// one block [0, n) keeps nothing. raises max_overlap.
+void pair_rows(const Model& m, State& s, double dt, bool commit, int begin, int end,
+               double& max_overlap, void (*close)(const Model&, State&, int) = nullptr);
 
-// slot sums of particles (ids) [begin, end) from the per-entry results, in the order the
-// scatter adds them (bit-identical), added to s.f and s.torque.
-void reduce_pairs(const Model& m, State& s, int begin, int end);
-
-// adds the scatter's slot sums of slots [begin, end) to s.f and s.torque.
-void add_slot_sums(const Model& m, State& s, int begin, int end);
+// the slots of block [begin, end) that a row before the block reaches: their sums from the
+// kept per-entry results, in the order one block adds them (bit-identical), added to s.f
+// and s.torque; then close. after the pair_rows of every block.
+void reduce_pairs(const Model& m, State& s, int begin, int end,
+                  void (*close)(const Model&, State&, int) = nullptr);
 
 }  // namespace magfilt

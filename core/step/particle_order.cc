@@ -74,7 +74,11 @@ void restore_id_order(const Model& m, State& s) {
   for (int& p : s.slot_id) p = s.id[p];  // the slot's particle, now at its id
   const std::vector<int> order = s.index_of;
   permute_storage(s, order);
-  for (int p = 0; p < static_cast<int>(s.slot_id.size()); ++p) s.slot_of[s.slot_id[p]] = p;
+  s.slots_are_storage = true;
+  for (int p = 0; p < static_cast<int>(s.slot_id.size()); ++p) {
+    s.slot_of[s.slot_id[p]] = p;
+    s.slots_are_storage = s.slots_are_storage && s.slot_id[p] == p;
+  }
   if (m.on.dipole && s.far.builds > 0) {
     // the far list's rows and entries are storage indices: built again here. it holds
     // the same pairs within the cut-off (the forces sum those, by id), so the results

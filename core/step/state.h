@@ -20,8 +20,10 @@ namespace magfilt {
 //     law), rows and j are SLOTS of the spatial order State::slot_id; an entry of row p
 //     has j > p, or j == p with a positive shift (a particle's own periodic image).
 //     rev_offset/rev_k list, per slot q, the entries k whose partner is q (increasing
-//     k): the threaded loop gathers -F_k through them in the order a serial scatter
-//     adds them (pair_loop.cc), so sums are bit-identical for any thread count.
+//     k), and first_row[q] the lowest row holding one (n when none): a block of rows
+//     (one thread's) completes the sums of the slots no earlier row reaches, the others
+//     are gathered through rev_k in the order one block adds them (pair_loop.cc), so
+//     sums are bit-identical for any thread count.
 struct PairList {
   std::vector<int> offset;  // rows + 1
   std::vector<int> j;
@@ -30,6 +32,7 @@ struct PairList {
   // near list with friction only. one per contact.
   std::vector<Vec3> hist;
   std::vector<int> rev_offset, rev_k;  // near list: entries by partner (rows + 1, size())
+  std::vector<int> first_row;          // near list: lowest row reaching each slot (rows)
   double cutoff = 0;                   // list radius = interaction cut-off + skin [m]
   int builds = 0;
   void clear_entries() {
@@ -54,13 +57,15 @@ struct PairSlot {
   double pad;
 };
 
-// per-entry pair results of the threaded near loop and the per-slot sums.
+// the slots and the pair sums of the near loop (pair_loop.h).
 struct PairScratch {
-  std::vector<PairSlot> hot;       // slots
-  std::vector<Vec3> mom;           // moments per slot (dipoles on)
-  std::vector<Vec3> f, t;          // pair force and torque per slot
-  std::vector<Vec3> own_f, own_t;  // the row's own sums (threaded loop)
-  std::vector<Vec3> ef, ec;        // per entry: force on the row particle, n x F_t
+  std::vector<PairSlot> hot;  // slots
+  std::vector<Vec3> mom;      // moments per slot (dipoles on)
+  std::vector<Vec3> f, t;     // pair force and torque per slot, zero outside a pass
+  // threaded loop: the rows' own sums and the per-entry results (force on the row
+  // particle, n x F_t) of the slots an earlier block reaches (only those are written)
+  std::vector<Vec3> own_f, own_t;
+  std::vector<Vec3> ef, ec;
 };
 
 // the entries one chunk of rows found at a threaded near-list build, before they are
@@ -149,10 +154,11 @@ struct State {
   // spatial order of the near list (cells, particle ids increasing within a cell, at the
   // last build): slot -> storage index; the identity right after a spatial re-sort.
   std::vector<int> slot_id;
-  std::vector<int> slot_of;     // its inverse: storage index -> slot
-  std::vector<int> cell_start;  // slots of each cell (cell order), cells + 1
-  std::vector<int> carry_off;   // history carry-over: old contacts by lower particle id (n + 1)
-  std::vector<int> carry_j;     //   the other id, its shift, the spring seen from the lower id
+  std::vector<int> slot_of;        // its inverse: storage index -> slot
+  bool slots_are_storage = false;  // slot_id[p] == p for every slot (set at list builds)
+  std::vector<int> cell_start;     // slots of each cell (cell order), cells + 1
+  std::vector<int> carry_off;      // history carry-over: old contacts by lower particle id (n + 1)
+  std::vector<int> carry_j;        //   the other id, its shift, the spring seen from the lower id
   std::vector<int8_t> carry_sx, carry_sy;
   std::vector<Vec3> carry_h;
   std::vector<NearChunk> near_chunks;  // threaded near-list builds (sized at the first one)
