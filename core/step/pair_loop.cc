@@ -85,10 +85,12 @@ struct Rows<std::tuple<T...>, kRot> {
       }
       // every entry reaching p has been added: p's sum is complete
       const int i = s.slot_id[p];
-      s.f[i] += w.f[p] + fi;
+      const Vec3 fp = w.f[p] + fi;
+      s.f[i] += fp;
       w.f[p].setZero();
       if constexpr (kTorque) {
-        s.torque[i] += w.t[p] + ti;
+        const Vec3 tp = w.t[p] + ti;
+        s.torque[i] += tp;
         w.t[p].setZero();
       }
       if (close) close(m, s, i);

@@ -1,7 +1,8 @@
 // determinism_test.cc: a run is a function of the scene alone (scene.proto: "same seed,
 // same scene: bit-identical run"; numerics.threads: "results are bit-identical for any
 // count"). hashes the final positions and velocities, bitwise, of a frictional settling
-// scene for 1, 2 and 3 threads and two runs with the same seed; another seed differs.
+// scene for 1, 2 and 3 threads and two runs with the same seed; another seed differs. the
+// pair sums are the same bits for any partition of the near list's rows into blocks.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -12,6 +13,7 @@
 #include <google/protobuf/util/json_util.h>
 
 #include "core/model/compile.h"
+#include "core/step/pair_loop.h"
 #include "core/step/parallel.h"
 #include "core/step/step.h"
 
@@ -109,6 +111,48 @@ TEST(Determinism, PoolPartitionIsStaticAndCoversTheRange) {
   for (int k = 0; k < 2000; ++k) pool.for_ranges(300, add);
   for (long v : part_sum) sum += v;
   EXPECT_EQ(sum, 2000L * (299L * 300 / 2));
+}
+
+// the pair forces and torques of the near list (Hertz-Mindlin with springs, rotation)
+// evaluated without committing the springs: over all rows at once, and over the rows
+// cut into blocks of `block` slots, each block's sums completed by pair_rows and the
+// slots reached from an earlier block by reduce_pairs afterwards. returns f and torque;
+// *gathered counts the slots reduce_pairs summed.
+std::vector<Vec3> pair_sums(const Model& m, State& s, int block, int* gathered) {
+  const int n = m.n;
+  for (int i = 0; i < n; ++i) s.f[i] = s.torque[i] = Vec3::Zero();
+  gather_slots(m, s, 0, n);
+  double ov = 0;
+  for (int b = 0; b < n; b += block) pair_rows(m, s, m.dt, false, b, std::min(n, b + block), ov);
+  *gathered = 0;
+  for (int b = 0; b < n; b += block) {
+    reduce_pairs(m, s, b, std::min(n, b + block));
+    for (int q = b; q < std::min(n, b + block); ++q) *gathered += s.near.first_row[q] < b;
+  }
+  std::vector<Vec3> out(s.f.begin(), s.f.end());
+  out.insert(out.end(), s.torque.begin(), s.torque.end());
+  return out;
+}
+
+TEST(Determinism, PairSumsIdenticalForAnyPartitionOfTheRows) {
+  const Model m = compile(settling_scene(3, 7));
+  State s = make_state(m);
+  initialize(m, s, nullptr);
+  for (int k = 0; k < 2500; ++k) step(m, s, nullptr);  // beads in contact, springs loaded
+  // the per-entry results a threaded run keeps (sized as for numerics.threads > 1)
+  ASSERT_EQ(s.pair.ef.size(), s.near.j.size());
+  int gathered = -1;
+  const std::vector<Vec3> one = pair_sums(m, s, m.n, &gathered);
+  EXPECT_EQ(gathered, 0);  // one block completes every sum itself
+  int nonzero = 0;
+  for (const Vec3& f : one) nonzero += !f.isZero(0.0);
+  EXPECT_GT(nonzero, m.n / 2);
+  for (int block : {1, 7, 37, 64, 100, 150}) {
+    const std::vector<Vec3> cut = pair_sums(m, s, block, &gathered);
+    EXPECT_GT(gathered, 0) << block;  // slots reached from an earlier block exist
+    ASSERT_EQ(cut.size(), one.size());
+    EXPECT_EQ(std::memcmp(cut.data(), one.data(), one.size() * sizeof(Vec3)), 0) << block;
+  }
 }
 
 }  // namespace

@@ -165,6 +165,14 @@ TEST(NeighborList, HalfNearListHoldsEachPairImageOnce) {
         EXPECT_EQ(s.near.j[s.near.rev_k[r]], q);
         if (r > s.near.rev_offset[q]) EXPECT_LT(s.near.rev_k[r - 1], s.near.rev_k[r]);
       }
+    // the lowest row holding an entry of each partner (m.n when none), from a search of
+    // every row: a block of rows completes the sums of the slots no earlier row reaches
+    std::vector<int> lowest(m.n, m.n);
+    for (int p = m.n - 1; p >= 0; --p)
+      for (int k = s.near.offset[p]; k < s.near.offset[p + 1]; ++k) lowest[s.near.j[k]] = p;
+    ASSERT_EQ(static_cast<int>(s.near.first_row.size()), m.n) << c.name;
+    EXPECT_EQ(s.near.first_row, lowest) << c.name;
+    EXPECT_LT(std::count(lowest.begin(), lowest.end(), m.n), m.n) << c.name;
   }
 }
 
