@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -158,13 +160,24 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
   };
   pool->for_chunks(n, chunk_first);
   const int chunks = pool->chunks_for(n);
-  const int per_block = std::max(kMinItemsPerThread, n / pool->threads());
-  auto rows = [&](int block, int begin, int end) {
-    pair_rows(m, s, dt, commit, begin, end, slot[block].value, close);
+  // one block of rows per thread, each with an equal share of the list's entries (the
+  // rows' work: a settled bed has more neighbours per particle than the suspension above)
+  const int blocks = std::min(pool->threads(), std::max(1, n / kMinItemsPerThread));
+  const std::vector<int>& off = s.near.offset;
+  const int64_t entries = off[n];
+  auto bound = [&](int b) {
+    if (b >= blocks) return n;
+    const auto target = static_cast<int>(entries * b / blocks);
+    return static_cast<int>(std::lower_bound(off.begin(), off.begin() + n, target) - off.begin());
   };
-  pool->for_chunks(n, rows, per_block);
-  auto reduce = [&](int, int begin, int end) { reduce_pairs(m, s, begin, end, close); };
-  pool->for_chunks(n, reduce, per_block);
+  auto rows = [&](int block, int, int) {
+    pair_rows(m, s, dt, commit, bound(block), bound(block + 1), slot[block].value, close);
+  };
+  pool->for_chunks(blocks, rows, 1);
+  auto reduce = [&](int block, int, int) {
+    reduce_pairs(m, s, bound(block), bound(block + 1), close);
+  };
+  pool->for_chunks(blocks, reduce, 1);
   double ov = 0;
   for (int c = 0; c < chunks; ++c) ov = std::max(ov, slot[c].value);
   s.max_overlap_rel = ov;
