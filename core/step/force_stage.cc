@@ -124,6 +124,15 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
   // position: the far part reads them all, and a slot gathers another storage index's
   // unless the state is stored in the slots' order
   const bool open_in_pass = open && !far_due && s.slots_are_storage;
+  // closing a particle as its row ends walks the state in slot order: in the storage
+  // order's, or after the rows in a pass of its own (by id, that order is scattered)
+  auto* const close_in_rows = s.slots_are_storage ? close : nullptr;
+  auto close_after = [&] {
+    if (close && !close_in_rows)
+      for_particles(pool, n, [&](int b, int e) {
+        for (int i = b; i < e; ++i) close(m, s, i);
+      });
+  };
   if (open && !open_in_pass) for_particles(pool, n, [&](int b, int e) { open(m, s, b, e); });
   if (far_due) {
     compute_far_forces(m, s, pool);
@@ -145,7 +154,8 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
   if (!pool || pool->chunks_for(n) <= 1 || s.pair.ef.size() != s.near.j.size()) {
     double ov = 0;
     first(0, n, ov);
-    pair_rows(m, s, dt, commit, 0, n, ov, close);
+    pair_rows(m, s, dt, commit, 0, n, ov, close_in_rows);
+    close_after();
     s.max_overlap_rel = ov;
     return;
   }
@@ -171,13 +181,14 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
     return static_cast<int>(std::lower_bound(off.begin(), off.begin() + n, target) - off.begin());
   };
   auto rows = [&](int block, int, int) {
-    pair_rows(m, s, dt, commit, bound(block), bound(block + 1), slot[block].value, close);
+    pair_rows(m, s, dt, commit, bound(block), bound(block + 1), slot[block].value, close_in_rows);
   };
   pool->for_chunks(blocks, rows, 1);
   auto reduce = [&](int block, int, int) {
-    reduce_pairs(m, s, bound(block), bound(block + 1), close);
+    reduce_pairs(m, s, bound(block), bound(block + 1), close_in_rows);
   };
   pool->for_chunks(blocks, reduce, 1);
+  close_after();
   double ov = 0;
   for (int c = 0; c < chunks; ++c) ov = std::max(ov, slot[c].value);
   s.max_overlap_rel = ov;
