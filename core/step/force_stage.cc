@@ -1,6 +1,7 @@
 #include "core/step/force_stage.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -170,24 +171,24 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
   };
   pool->for_chunks(n, chunk_first);
   const int chunks = pool->chunks_for(n);
-  // one block of rows per thread, each with an equal share of the list's entries (the
-  // rows' work: a settled bed has more neighbours per particle than the suspension above)
-  const int blocks = std::min(pool->threads(), std::max(1, n / kMinItemsPerThread));
-  const std::vector<int>& off = s.near.offset;
-  const int64_t entries = off[n];
-  auto bound = [&](int b) {
-    if (b >= blocks) return n;
-    const auto target = static_cast<int>(entries * b / blocks);
-    return static_cast<int>(std::lower_bound(off.begin(), off.begin() + n, target) - off.begin());
-  };
+  // one block of rows per thread (pool->row_split(): equal shares of the list's entries at
+  // first, then of the time the blocks took)
+  BalancedSplit& split = pool->row_split();
+  split.prepare(n, std::min(pool->threads(), std::max(1, n / kMinItemsPerThread)),
+                s.near.offset.data());
   auto rows = [&](int block, int, int) {
-    pair_rows(m, s, dt, commit, bound(block), bound(block + 1), slot[block].value, close_in_rows);
+    const auto t0 = std::chrono::steady_clock::now();
+    pair_rows(m, s, dt, commit, split.begin(block), split.end(block), slot[block].value,
+              close_in_rows);
+    split.record(block,
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   };
-  pool->for_chunks(blocks, rows, 1);
+  pool->for_chunks(split.parts(), rows, 1);
   auto reduce = [&](int block, int, int) {
-    reduce_pairs(m, s, bound(block), bound(block + 1), close_in_rows);
+    reduce_pairs(m, s, split.begin(block), split.end(block), close_in_rows);
   };
-  pool->for_chunks(blocks, reduce, 1);
+  pool->for_chunks(split.parts(), reduce, 1);
+  split.rebalance();
   close_after();
   double ov = 0;
   for (int c = 0; c < chunks; ++c) ov = std::max(ov, slot[c].value);

@@ -45,6 +45,45 @@ inline uint32_t wait_change(const std::atomic<uint32_t>& a, uint32_t old) {
 }
 }  // namespace
 
+void BalancedSplit::prepare(int n, int parts, const int* w) {
+  parts = std::clamp(parts, 1, kMaxParts);
+  if (n == n_ && parts == parts_) return;
+  n_ = n;
+  parts_ = parts;
+  for (int p = 0; p <= parts; ++p) {
+    if (!w || w[n] == 0) {
+      b_[p] = static_cast<int>(static_cast<int64_t>(n) * p / parts);
+      continue;
+    }
+    const auto target = static_cast<int>(static_cast<int64_t>(w[n]) * p / parts);
+    b_[p] = p == parts ? n : static_cast<int>(std::lower_bound(w, w + n, target) - w);
+  }
+  for (int p = 0; p < parts; ++p) t_[p] = 0;
+}
+
+void BalancedSplit::rebalance() {
+  double total = 0;
+  for (int p = 0; p < parts_; ++p) total += t_[p];
+  if (parts_ <= 1 || !(total > 0)) return;
+  // the cost of an item taken constant within a part (its time over its items): the
+  // boundary k where the cumulated cost reaches k / parts of the total, half way from the old
+  int next[kMaxParts + 1];
+  next[0] = 0;
+  next[parts_] = n_;
+  int p = 0;
+  double before = 0;  // cost of the parts before p
+  for (int k = 1; k < parts_; ++k) {
+    const double target = total * k / parts_;
+    while (p < parts_ - 1 && before + t_[p] < target) before += t_[p++];
+    const int len = b_[p + 1] - b_[p];
+    const double per_item = len > 0 ? t_[p] / len : 0;
+    double ideal = b_[p + 1];
+    if (per_item > 0) ideal = b_[p] + std::min<double>(len, (target - before) / per_item);
+    next[k] = static_cast<int>(0.5 * (b_[k] + ideal));
+  }
+  for (int k = 1; k < parts_; ++k) b_[k] = std::clamp(next[k], b_[k - 1], n_);
+}
+
 ThreadPool::ThreadPool(int threads)
     : threads_(std::max(1, threads)),
       slots_(threads_),

@@ -28,6 +28,31 @@ struct alignas(64) PartSlot {
   double value = 0;
 };
 
+// a partition of [0, n) into contiguous parts, one per thread, for a loop whose result does
+// not depend on where its parts meet (the pair rows, pair_loop.h): after each call the
+// boundaries move half way toward equal times of the parts, from the time each part took
+// (a settled bed costs more per particle than the suspension above it, and the cores of a
+// virtual machine need not run at one speed). the boundaries change no result.
+class BalancedSplit {
+ public:
+  static constexpr int kMaxParts = 64;
+  // parts for n items; reset (to equal shares of the weight prefix sums w[0..n], or of the
+  // items without) when n or the part count changed
+  void prepare(int n, int parts, const int* w = nullptr);
+  int parts() const { return parts_; }
+  int begin(int p) const { return b_[p]; }
+  int end(int p) const { return b_[p + 1]; }
+  // the time part p took [s] (by the thread that ran it)
+  void record(int p, double seconds) { t_[p] = seconds; }
+  // the boundaries after the parts' recorded times
+  void rebalance();
+
+ private:
+  int n_ = -1, parts_ = 0;
+  int b_[kMaxParts + 1] = {};
+  double t_[kMaxParts] = {};
+};
+
 class ThreadPool {
  public:
   explicit ThreadPool(int threads);
@@ -76,6 +101,8 @@ class ThreadPool {
   }
   // one reduction slot per chunk (kMaxChunks of them).
   PartSlot* chunk_slots() { return chunk_slots_.data(); }
+  // the pair rows' partition over the threads, kept from call to call
+  BalancedSplit& row_split() { return row_split_; }
 
  private:
   using Fn = void (*)(void*, int, int, int);
@@ -95,6 +122,7 @@ class ThreadPool {
   std::vector<std::thread> workers_;
   std::vector<PartSlot> slots_;
   std::vector<PartSlot> chunk_slots_;
+  BalancedSplit row_split_;
   // the job of the current generation (written before gen_ is bumped)
   Fn fn_ = nullptr;
   void* ctx_ = nullptr;

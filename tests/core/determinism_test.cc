@@ -155,5 +155,37 @@ TEST(Determinism, PairSumsIdenticalForAnyPartitionOfTheRows) {
   }
 }
 
+TEST(Determinism, BalancedSplitMovesTowardEqualTimesOfItsParts) {
+  // 1000 items; the first 300 cost 3 units each, the rest 1 (a dense bed under a dilute
+  // suspension), 1600 in all: equal times put the boundary where 3 b = 800, b = 266.7
+  auto cost = [](int b, int e) {
+    double t = 0;
+    for (int i = b; i < e; ++i) t += i < 300 ? 3.0 : 1.0;
+    return t;
+  };
+  BalancedSplit split;
+  split.prepare(1000, 2);
+  EXPECT_EQ(split.begin(0), 0);
+  EXPECT_EQ(split.begin(1), 500);
+  EXPECT_EQ(split.end(1), 1000);
+  int last = split.begin(1);
+  for (int call = 0; call < 20; ++call) {
+    for (int p = 0; p < 2; ++p) split.record(p, cost(split.begin(p), split.end(p)));
+    split.rebalance();
+    EXPECT_LE(split.begin(1), last) << call;  // toward the balance, never past it
+    EXPECT_GE(split.begin(1), 266) << call;
+    last = split.begin(1);
+  }
+  EXPECT_NEAR(split.begin(1), 267, 2);
+  // the same count again keeps the boundaries; another count starts from equal shares of
+  // the weights (prefix sums): the first 10 items hold all the weight
+  split.prepare(1000, 2);
+  EXPECT_NEAR(split.begin(1), 267, 2);
+  std::vector<int> w(101, 100);
+  for (int i = 0; i <= 10; ++i) w[i] = 10 * i;
+  split.prepare(100, 2, w.data());
+  EXPECT_EQ(split.begin(1), 5);
+}
+
 }  // namespace
 }  // namespace magfilt
