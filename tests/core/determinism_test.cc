@@ -1,7 +1,8 @@
 // determinism_test.cc: a run is a function of the scene alone (scene.proto: "same seed,
 // same scene: bit-identical run"; numerics.threads: "results are bit-identical for any
 // count"). hashes the final positions and velocities, bitwise, of a frictional settling
-// scene for 1, 2 and 3 threads and two runs with the same seed; another seed differs.
+// scene for 1, 2 and 3 threads and two runs with the same seed; another seed differs. the
+// pair sums are the same bits for any partition of the near list's rows into blocks.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -12,6 +13,7 @@
 #include <google/protobuf/util/json_util.h>
 
 #include "core/model/compile.h"
+#include "core/step/pair_loop.h"
 #include "core/step/parallel.h"
 #include "core/step/step.h"
 
@@ -109,6 +111,80 @@ TEST(Determinism, PoolPartitionIsStaticAndCoversTheRange) {
   for (int k = 0; k < 2000; ++k) pool.for_ranges(300, add);
   for (long v : part_sum) sum += v;
   EXPECT_EQ(sum, 2000L * (299L * 300 / 2));
+}
+
+// the pair forces and torques of the near list (Hertz-Mindlin with springs, rotation)
+// evaluated without committing the springs: over all rows at once, and over the rows
+// cut into blocks of `block` slots, each block's sums completed by pair_rows and the
+// slots reached from an earlier block by reduce_pairs afterwards. returns f and torque;
+// *gathered counts the slots reduce_pairs summed.
+std::vector<Vec3> pair_sums(const Model& m, State& s, int block, int* gathered) {
+  const int n = m.n;
+  for (int i = 0; i < n; ++i) s.f[i] = s.torque[i] = Vec3::Zero();
+  gather_slots(m, s, 0, n);
+  double ov = 0;
+  for (int b = 0; b < n; b += block) pair_rows(m, s, m.dt, false, b, std::min(n, b + block), ov);
+  *gathered = 0;
+  for (int b = 0; b < n; b += block) {
+    reduce_pairs(m, s, b, std::min(n, b + block));
+    for (int q = b; q < std::min(n, b + block); ++q) *gathered += s.near.first_row[q] < b;
+  }
+  std::vector<Vec3> out(s.f.begin(), s.f.end());
+  out.insert(out.end(), s.torque.begin(), s.torque.end());
+  return out;
+}
+
+TEST(Determinism, PairSumsIdenticalForAnyPartitionOfTheRows) {
+  const Model m = compile(settling_scene(3, 7));
+  State s = make_state(m);
+  initialize(m, s, nullptr);
+  for (int k = 0; k < 2500; ++k) step(m, s, nullptr);  // beads in contact, springs loaded
+  // the per-entry results a threaded run keeps (sized as for numerics.threads > 1)
+  ASSERT_EQ(s.pair.ef.size(), s.near.j.size());
+  int gathered = -1;
+  const std::vector<Vec3> one = pair_sums(m, s, m.n, &gathered);
+  EXPECT_EQ(gathered, 0);  // one block completes every sum itself
+  int nonzero = 0;
+  for (const Vec3& f : one) nonzero += !f.isZero(0.0);
+  EXPECT_GT(nonzero, m.n / 2);
+  for (int block : {1, 7, 37, 64, 100, 150}) {
+    const std::vector<Vec3> cut = pair_sums(m, s, block, &gathered);
+    EXPECT_GT(gathered, 0) << block;  // slots reached from an earlier block exist
+    ASSERT_EQ(cut.size(), one.size());
+    EXPECT_EQ(std::memcmp(cut.data(), one.data(), one.size() * sizeof(Vec3)), 0) << block;
+  }
+}
+
+TEST(Determinism, BalancedSplitMovesTowardEqualTimesOfItsParts) {
+  // 1000 items; the first 300 cost 3 units each, the rest 1 (a dense bed under a dilute
+  // suspension), 1600 in all: equal times put the boundary where 3 b = 800, b = 266.7
+  auto cost = [](int b, int e) {
+    double t = 0;
+    for (int i = b; i < e; ++i) t += i < 300 ? 3.0 : 1.0;
+    return t;
+  };
+  BalancedSplit split;
+  split.prepare(1000, 2);
+  EXPECT_EQ(split.begin(0), 0);
+  EXPECT_EQ(split.begin(1), 500);
+  EXPECT_EQ(split.end(1), 1000);
+  int last = split.begin(1);
+  for (int call = 0; call < 20; ++call) {
+    for (int p = 0; p < 2; ++p) split.record(p, cost(split.begin(p), split.end(p)));
+    split.rebalance();
+    EXPECT_LE(split.begin(1), last) << call;  // toward the balance, never past it
+    EXPECT_GE(split.begin(1), 266) << call;
+    last = split.begin(1);
+  }
+  EXPECT_NEAR(split.begin(1), 267, 2);
+  // the same count again keeps the boundaries; another count starts from equal shares of
+  // the weights (prefix sums): the first 10 items hold all the weight
+  split.prepare(1000, 2);
+  EXPECT_NEAR(split.begin(1), 267, 2);
+  std::vector<int> w(101, 100);
+  for (int i = 0; i <= 10; ++i) w[i] = 10 * i;
+  split.prepare(100, 2, w.data());
+  EXPECT_EQ(split.begin(1), 5);
 }
 
 }  // namespace
