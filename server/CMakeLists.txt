@@ -11,7 +11,7 @@ target_link_libraries(magfilt_store PUBLIC magfilt_io magfilt_version SQLite::SQ
 # the service: hub, worker pool, gRPC handlers, daemon assembly.
 add_library(magfilt_server STATIC job_hub.cc job_runner.cc watch_reactor.cc snapshot_reactor.cc job_service.cc
                                   job_service_studies.cc job_service_data.cc
-                                  job_service_explain.cc job_progress.cc daemon.cc db_lock.cc auth.cc listen.cc
+                                  job_service_explain.cc job_progress.cc job_threads.cc daemon.cc db_lock.cc auth.cc listen.cc
                                   executor.cc subprocess.cc slurm_executor.cc slurm_states.cc
                                   slurm_import.cc bad_request.cc page_token.cc)
 target_link_libraries(magfilt_server PUBLIC magfilt_store magfilt_grpc magfilt_core magfilt_address

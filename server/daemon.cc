@@ -69,8 +69,8 @@ Daemon::Daemon(DaemonOptions opts) {
   if (opts.executor == "slurm") {
     runner_ = std::make_unique<SlurmExecutor>(*store_, hub_, opts.slurm);
   } else if (opts.executor == "local") {
-    runner_ =
-        std::make_unique<JobRunner>(*store_, hub_, workers, opts.run, opts.checkpoint_every_s);
+    runner_ = std::make_unique<JobRunner>(*store_, hub_, workers, opts.run, opts.checkpoint_every_s,
+                                          opts.cores);
   } else {
     throw std::runtime_error("--executor: local or slurm (got " + opts.executor + ")");
   }

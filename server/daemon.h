@@ -33,6 +33,9 @@ struct DaemonOptions {
   std::string db_path;
   // 0 means the number of cores.
   int workers = 0;
+  // the cores the local executor's jobs share (0: the machine's): a job alone gets
+  // numerics.threads up to all of them (server/job_threads.h).
+  int cores = 0;
   // per-job limits and queue bounds (job_service.h).
   ServiceLimits limits;
   // threads compiling submissions, and threads serving store reads (each with its own

@@ -5,9 +5,12 @@
 #include <chrono>
 #include <optional>
 
+#include <pthread.h>
+
 #include <spdlog/spdlog.h>
 
 #include "core/model/compile.h"
+#include "server/job_threads.h"
 
 namespace magfilt {
 namespace {
@@ -67,19 +70,27 @@ class StoreSink : public RunSink {
   // polled after every step: one clock read (tens of ns against a step of microseconds)
   bool checkpoint_due() override {
     if (cancel_.load()) return false;
-    if (shutdown_.load()) return !shutdown_checkpoint_;
-    return every_ != Clock::duration::zero() && Clock::now() >= next_checkpoint_;
+    if (shutdown_.load()) {
+      due_at_ = Clock::now();
+      return !shutdown_checkpoint_;
+    }
+    if (every_ == Clock::duration::zero()) return false;
+    due_at_ = Clock::now();
+    return due_at_ >= next_checkpoint_;
   }
 
   void on_checkpoint(std::string&& bytes, const CheckpointMark& mark) override {
     // the core's seq and ours agree (both count samples from 1)
     const auto t0 = Clock::now();
+    cost_.checkpoint_serialize_s += seconds(t0 - due_at_);
+    cost_.checkpoint_bytes += double(bytes.size());
     store_.save_checkpoint(ch_->id(), pending_, {std::move(bytes), mark.step, mark.t_s, mark.seq});
     if (!pending_.empty()) ch_->mark_committed(pending_.back().seq());
     pending_.clear();
     last_flush_ = Clock::now();
+    cost_.checkpoint_store_s += seconds(last_flush_ - t0);
     next_checkpoint_ = last_flush_ + every_;
-    ++checkpoints_;
+    ++cost_.checkpoints;
     if (shutdown_.load()) {
       shutdown_checkpoint_ = true;
       spdlog::info("job {}: checkpoint at step {} (t = {:.6g} s) before shutdown, {:.3f} s",
@@ -105,15 +116,29 @@ class StoreSink : public RunSink {
   }
 
   void flush() {
+    const auto t0 = Clock::now();
     if (!pending_.empty()) {
       store_.append_samples(ch_->id(), pending_);
       ch_->mark_committed(pending_.back().seq());
       pending_.clear();
+      ++cost_.sample_batches;
     }
     last_flush_ = Clock::now();
+    cost_.sample_store_s += seconds(last_flush_ - t0);
   }
 
   int64_t samples() const { return seq_; }
+
+  // the wall time the job's worker spent on the service beside the run's own steps
+  struct Cost {
+    int sample_batches = 0;
+    double sample_store_s = 0;  // sample batches into the store [s]
+    int checkpoints = 0;
+    double checkpoint_bytes = 0;        // all checkpoints together [bytes]
+    double checkpoint_serialize_s = 0;  // the core writing the state into bytes [s]
+    double checkpoint_store_s = 0;      // the bytes and their samples into the store [s]
+  };
+  const Cost& cost() const { return cost_; }
 
  private:
   JobStore& store_;
@@ -126,9 +151,11 @@ class StoreSink : public RunSink {
   const Clock::duration every_;
   Clock::time_point next_checkpoint_;
   bool shutdown_checkpoint_ = false;
-  mutable int shutdown_polls_ = 0;  // cancel polls since the shutdown without a checkpoint
-  int checkpoints_ = 0;
+  mutable int shutdown_polls_ = 0;           // cancel polls since the shutdown without a checkpoint
+  Clock::time_point due_at_ = Clock::now();  // when checkpoint_due() last read the clock
+  Cost cost_;
   std::optional<v1::Snapshot> final_;
+  static double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 };
 
 v1::JobState state_of(RunOutcome::Status s) {
@@ -146,10 +173,11 @@ v1::JobState state_of(RunOutcome::Status s) {
 }  // namespace
 
 JobRunner::JobRunner(JobStore& store, JobHub& hub, int workers, RunFn run,
-                     double checkpoint_every_s)
+                     double checkpoint_every_s, int cores)
     : store_(store),
       hub_(hub),
       workers_(std::max(1, workers)),
+      cores_(std::max(0, cores)),
       run_(std::move(run)),
       checkpoint_every_s_(checkpoint_every_s) {}
 
@@ -214,6 +242,9 @@ void JobRunner::shutdown() {
 }
 
 void JobRunner::worker_loop(int index) {
+  // named, so that per-thread cpu time (/proc/PID/task/*/comm, top -H, perf) tells the
+  // runs apart from the daemon's service threads
+  pthread_setname_np(pthread_self(), ("job-worker-" + std::to_string(index % 1000)).c_str());
   spdlog::debug("worker {} started", index);
   while (true) {
     std::string id;
@@ -284,13 +315,24 @@ void JobRunner::run_job(const std::string& id, const std::shared_ptr<Control>& c
   }
   auto job = store_.get_job(id, {.scene = true, .result = false, .latest = false});
   if (!job) return;
+  int running = 1;
+  {
+    std::lock_guard lk(mu_);
+    running = int(running_.size());
+  }
+  const auto& num = job->scene().numerics();
+  RunOptions opts = job_run_options(num.threads_fixed(), workers_, running, cores_);
+  const int threads = job_threads(num.threads(), opts);
   const auto& parts = job->scene().particles();
-  spdlog::info("job {}: running ({}, end {} s)", id,
-               parts.explicit__size() > 0
-                   ? std::to_string(parts.explicit__size()) + " listed particles"
-               : parts.count() > 0 ? std::to_string(parts.count()) + " particles requested"
-                                   : "particles from the solids volume fraction",
-               job->scene().stop().end_time_s());
+  spdlog::info(
+      "job {}: running ({}, end {} s) on {} thread(s) (numerics.threads {}{}, {} of {} "
+      "workers busy)",
+      id,
+      parts.explicit__size() > 0 ? std::to_string(parts.explicit__size()) + " listed particles"
+      : parts.count() > 0        ? std::to_string(parts.count()) + " particles requested"
+                                 : "particles from the solids volume fraction",
+      job->scene().stop().end_time_s(), threads, num.threads(),
+      num.threads_fixed() ? ", fixed: a share of cores / workers" : "", running, workers_);
   ch->publish_job(*job, false);
 
   StoreSink sink(store_, ch, ctl->cancel, ctl->shutdown, checkpoint_every_s_);
@@ -298,8 +340,8 @@ void JobRunner::run_job(const std::string& id, const std::shared_ptr<Control>& c
   try {
     // an earlier run's checkpoint: the core goes on from it (samples beyond it were dropped)
     const std::optional<JobStore::Checkpoint> ck = run_ ? std::nullopt : store_.checkpoint(id);
-    // jobs x threads within the cores: each job gets at most cores / workers threads
-    RunOptions opts{workers_, 0, ck ? std::string_view(ck->bytes) : std::string_view()};
+    // jobs x threads within the cores (job_threads.h)
+    if (ck) opts.resume = ck->bytes;
     if (run_) {
       out = run_(job->scene(), sink);
     } else if (model) {
@@ -343,6 +385,7 @@ void JobRunner::run_job(const std::string& id, const std::shared_ptr<Control>& c
   v1::JobState state = state_of(out.status);
   const v1::Result* result = out.status == RunOutcome::Status::kSucceeded ? &out.result : nullptr;
   std::optional<v1::Job> unsaved;
+  const auto t_store = std::chrono::steady_clock::now();
   try {
     if (sink.final_snapshot()) store_.put_snapshot(id, *sink.final_snapshot());
     store_.finish_job(id, state, out.error, result, out.particles, now_us());
@@ -374,6 +417,15 @@ void JobRunner::run_job(const std::string& id, const std::shared_ptr<Control>& c
                  id, v1::JobState_Name(state), sink.samples(), out.result.t_end_s(), out.start_step,
                  out.result.steps());
   }
+  const auto& c = sink.cost();
+  spdlog::info(
+      "job {}: the worker beside the run: {} sample batches stored in {:.4f} s, {} checkpoints "
+      "({:.0f} kB each) serialised in {:.4f} s and stored in {:.4f} s, the result and {} "
+      "particles stored in {:.4f} s",
+      id, c.sample_batches, c.sample_store_s, c.checkpoints,
+      c.checkpoints > 0 ? c.checkpoint_bytes / c.checkpoints / 1e3 : 0.0, c.checkpoint_serialize_s,
+      c.checkpoint_store_s, out.particles.size(),
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_store).count());
   publish_final(id, unsaved);
 }
 

@@ -32,9 +32,10 @@ using RunFn = std::function<RunOutcome(const v1::Scene&, RunSink&)>;
 class JobRunner : public JobExecutor {
  public:
   // checkpoint_every_s: wall time between checkpoints of a running job (0: only at
-  // shutdown); a job re-queued by a restart goes on from its last one.
+  // shutdown); a job re-queued by a restart goes on from its last one. cores: the cores
+  // the jobs share (0: the machine's), split between them as job_threads.h says.
   JobRunner(JobStore& store, JobHub& hub, int workers, RunFn run,
-            double checkpoint_every_s = kDefaultCheckpointEveryS);
+            double checkpoint_every_s = kDefaultCheckpointEveryS, int cores = 0);
   static constexpr double kDefaultCheckpointEveryS = 60;
   ~JobRunner() override;
 
@@ -72,6 +73,7 @@ class JobRunner : public JobExecutor {
   JobStore& store_;
   JobHub& hub_;
   int workers_;
+  int cores_;
   RunFn run_;
   double checkpoint_every_s_;
 

@@ -45,6 +45,12 @@ int main(int argc, char** argv) {
   app.add_option("--workers", opts.workers, "worker threads running jobs (0: one per core)")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
+  app.add_option("--cores", opts.cores,
+                 "cores the jobs share (0: the machine's): a job running alone gets "
+                 "numerics.threads up to all of them, and steps on one thread while other "
+                 "jobs take the cores (numerics.threads_fixed: cores / workers)")
+      ->check(CLI::Range(0, 4096))
+      ->capture_default_str();
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
       ->capture_default_str();

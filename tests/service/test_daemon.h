@@ -17,7 +17,9 @@ namespace magfilt {
 
 class TestDaemon {
  public:
-  explicit TestDaemon(const std::string& db_path, int workers = 2, RunFn run = nullptr) {
+  // cores: the cores the jobs share (0: the machine's)
+  explicit TestDaemon(const std::string& db_path, int workers = 2, RunFn run = nullptr,
+                      int cores = 0) {
     // daemon logs to stderr so that tests can capture the CLI's stdout.
     static bool logger = [] {
       spdlog::set_default_logger(spdlog::stderr_color_mt("magfiltd-test"));
@@ -29,6 +31,7 @@ class TestDaemon {
     o.db_path = db_path;
     o.workers = workers;
     o.run = std::move(run);
+    o.cores = cores;
     daemon_ = std::make_unique<Daemon>(o);
     addr_ = "127.0.0.1:" + std::to_string(daemon_->port());
     stub_ = v1::JobService::NewStub(grpc::CreateChannel(addr_, grpc::InsecureChannelCredentials()));
