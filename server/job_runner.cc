@@ -10,13 +10,15 @@
 #include <spdlog/spdlog.h>
 
 #include "core/model/compile.h"
+#include "server/checkpoint_interval.h"
 #include "server/job_threads.h"
 
 namespace magfilt {
 namespace {
 
 // writes samples to the store in batches and hands each one to watchers at once; writes
-// a checkpoint every checkpoint_every_s of wall time and at shutdown, with the samples
+// a checkpoint every checkpoint_every_s of wall time (longer for a scene whose checkpoint
+// costs more than CheckpointInterval::kMaxShare of that) and at shutdown, with the samples
 // taken before it in the same transaction.
 class StoreSink : public RunSink {
  public:
@@ -30,6 +32,7 @@ class StoreSink : public RunSink {
         every_(checkpoint_every_s > 0 ? std::chrono::duration_cast<Clock::duration>(
                                             std::chrono::duration<double>(checkpoint_every_s))
                                       : Clock::duration::zero()),
+        interval_{std::max(0.0, checkpoint_every_s)},
         next_checkpoint_(Clock::now() + every_) {}
 
   void on_sample(const v1::Sample& sample) override {
@@ -89,7 +92,10 @@ class StoreSink : public RunSink {
     pending_.clear();
     last_flush_ = Clock::now();
     cost_.checkpoint_store_s += seconds(last_flush_ - t0);
-    next_checkpoint_ = last_flush_ + every_;
+    // the next one when this one's cost is at most CheckpointInterval::kMaxShare of the time
+    next_checkpoint_ =
+        last_flush_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                          interval_.after(seconds(last_flush_ - due_at_))));
     ++cost_.checkpoints;
     if (shutdown_.load()) {
       shutdown_checkpoint_ = true;
@@ -149,6 +155,7 @@ class StoreSink : public RunSink {
   int64_t seq_ = 0;
   Clock::time_point last_flush_ = Clock::now();
   const Clock::duration every_;
+  const CheckpointInterval interval_;
   Clock::time_point next_checkpoint_;
   bool shutdown_checkpoint_ = false;
   mutable int shutdown_polls_ = 0;           // cancel polls since the shutdown without a checkpoint

@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include "server/backup.h"
+#include "server/checkpoint_interval.h"
 #include "server/daemon.h"
 #include "version/version.h"
 
@@ -57,9 +58,11 @@ int main(int argc, char** argv) {
 
   auto* ckpt = "Checkpoints";
   app.add_option("--checkpoint-every", opts.checkpoint_every_s,
-                 "wall time between checkpoints of a running job [s] (fractions allowed; 0: "
-                 "only at shutdown); a job interrupted by a stop or a crash goes on from its "
-                 "last checkpoint")
+                 fmt::format("wall time between checkpoints of a running job [s] (fractions "
+                             "allowed; 0: only at shutdown); longer for a scene whose checkpoint "
+                             "would take more than {:g} % of the job's time; a job interrupted "
+                             "by a stop or a crash goes on from its last checkpoint",
+                             100 * magfilt::CheckpointInterval::kMaxShare))
       ->check(CLI::Range(0.0, 1e6))
       ->capture_default_str()
       ->group(ckpt);

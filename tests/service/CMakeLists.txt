@@ -8,7 +8,8 @@ add_executable(magfilt_service_tests store_test.cc io_test.cc service_test.cc
                                      checkpoint_store_test.cc api_conventions_test.cc
                                      cache_explain_test.cc watch_render_test.cc
                                      compare_table_test.cc expected_end_test.cc vtk_test.cc
-                                     snapshot_service_test.cc job_threads_test.cc)
+                                     snapshot_service_test.cc job_threads_test.cc
+                                     checkpoint_interval_test.cc)
 target_include_directories(magfilt_service_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(magfilt_service_tests PRIVATE magfilt_server magfilt_cli
                                                     nlohmann_json::nlohmann_json GTest::gtest
