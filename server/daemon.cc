@@ -92,6 +92,8 @@ Daemon::Daemon(DaemonOptions opts) {
   cfg.limits = opts.limits;
   cfg.submit = submit_exec_.get();
   cfg.store = store_exec_.get();
+  cfg.workers = workers;
+  cfg.cores = opts.cores;
   service_ = std::make_unique<JobServiceImpl>(*store_, hub_, *runner_, std::move(cfg));
 
   grpc::EnableDefaultHealthCheckService(true);

@@ -47,6 +47,10 @@ struct ServiceConfig {
   // run on the callback thread (only for a service used without a daemon).
   Executor* submit = nullptr;
   Executor* store = nullptr;
+  // the local executor's workers and cores (0: the machine's): ExplainScene says the
+  // threads a job would get from them (job_threads.h)
+  int workers = 1;
+  int cores = 0;
 };
 
 class JobServiceImpl final : public v1::JobService::CallbackService {

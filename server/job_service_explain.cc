@@ -12,6 +12,7 @@
 #include "io/proto_json.h"
 #include "io/sha256.h"
 #include "server/job_service.h"
+#include "server/job_threads.h"
 #include "version/version.h"
 
 namespace magfilt {
@@ -83,7 +84,8 @@ Status JobServiceImpl::explain(const v1::ExplainSceneRequest& req, v1::ExplainSc
   ModelEstimate est;
   if (Status st = admit(req.scene(), &model, &est); !st.ok()) return st;
   const Model& m = *model;
-  const RunOptions opts;
+  // the threads of a job that starts alone on this daemon (job_threads.h)
+  const RunOptions opts = job_run_options(m.threads_fixed, cfg_.workers, 1, cfg_.cores);
   try {
     resp->set_text(explain_scene(req.scene(), opts));
   } catch (const std::invalid_argument& e) {

@@ -1,6 +1,7 @@
 // job_threads_test.cc: the threads a daemon job runs on. A job alone gets numerics.threads
 // as magfilt-sim does (up to the cores), one that starts beside another gets the cores
-// left, and numerics.threads_fixed gets the static share cores / workers.
+// left, and numerics.threads_fixed gets the static share cores / workers; ExplainScene
+// says so.
 #include <gtest/gtest.h>
 
 #include "server/job_threads.h"
@@ -90,6 +91,27 @@ TEST(JobThreads, AJobStartedBesideARunningOneStepsOnTheCoreLeft) {
   v1::Job cancelled;
   EXPECT_TRUE(d.stub().CancelJob(TestDaemon::ctx().get(), cr, &cancelled).ok());
   EXPECT_EQ(wait_for_state(d, busy, v1::CANCELLED).state(), v1::CANCELLED);
+}
+
+std::string explain(TestDaemon& d, const v1::Scene& scene) {
+  v1::ExplainSceneRequest req;
+  *req.mutable_scene() = scene;
+  v1::ExplainSceneResponse resp;
+  auto st = d.stub().ExplainScene(TestDaemon::ctx().get(), req, &resp);
+  EXPECT_TRUE(st.ok()) << st.error_message();
+  return resp.text();
+}
+
+TEST(JobThreads, ExplainSaysTheThreadsAJobGetsOnThisDaemon) {
+  TempDir dir;
+  TestDaemon d(dir.path() + "/t.db", /*workers=*/2, nullptr, /*cores=*/2);
+  v1::Scene scene = tiny_scene(30, 0.005);
+  scene.mutable_numerics()->set_threads(2);
+  const std::string adaptive = explain(d, scene);
+  EXPECT_NE(adaptive.find("threads: 2 (numerics.threads 2"), std::string::npos) << adaptive;
+  scene.mutable_numerics()->set_threads_fixed(true);
+  const std::string fixed = explain(d, scene);
+  EXPECT_NE(fixed.find("threads: 1 (numerics.threads 2"), std::string::npos) << fixed;
 }
 
 }  // namespace
