@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include "server/backup.h"
+#include "server/checkpoint_interval.h"
 #include "server/daemon.h"
 #include "version/version.h"
 
@@ -45,15 +46,23 @@ int main(int argc, char** argv) {
   app.add_option("--workers", opts.workers, "worker threads running jobs (0: one per core)")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
+  app.add_option("--cores", opts.cores,
+                 "cores the jobs share (0: the machine's): a job running alone gets "
+                 "numerics.threads up to all of them, and steps on one thread while other "
+                 "jobs take the cores (numerics.threads_fixed: cores / workers)")
+      ->check(CLI::Range(0, 4096))
+      ->capture_default_str();
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
       ->capture_default_str();
 
   auto* ckpt = "Checkpoints";
   app.add_option("--checkpoint-every", opts.checkpoint_every_s,
-                 "wall time between checkpoints of a running job [s] (fractions allowed; 0: "
-                 "only at shutdown); a job interrupted by a stop or a crash goes on from its "
-                 "last checkpoint")
+                 fmt::format("wall time between checkpoints of a running job [s] (fractions "
+                             "allowed; 0: only at shutdown); longer for a scene whose checkpoint "
+                             "would take more than {:g} % of the job's time; a job interrupted "
+                             "by a stop or a crash goes on from its last checkpoint",
+                             100 * magfilt::CheckpointInterval::kMaxShare))
       ->check(CLI::Range(0.0, 1e6))
       ->capture_default_str()
       ->group(ckpt);
