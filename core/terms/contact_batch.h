@@ -16,6 +16,12 @@
 #include "core/model/model.h"
 #include "core/step/state.h"
 
+#if defined(__clang__)
+#define MAGFILT_VECTOR_CLONES
+#else
+#define MAGFILT_VECTOR_CLONES [[gnu::target_clones("avx2", "default")]]
+#endif
+
 namespace magfilt::terms {
 
 struct ContactBatch {
@@ -87,10 +93,11 @@ struct ContactBatch {
   }
 
  private:
-  // with 4-wide vectors where the processor has them (chosen at load time); IEEE
-  // arithmetic without fused multiply-adds either way, so both give the same bits
+  // with 4-wide vectors where the processor has them (chosen at load time; gcc: clang
+  // has no clones of templates); IEEE arithmetic without fused multiply-adds either
+  // way, so both give the same bits
   template <bool kRot, bool kTangential, bool kHertz>
-  [[gnu::target_clones("avx2", "default")]] void evaluate(const ContactModel& cm, double dt) {
+  MAGFILT_VECTOR_CLONES void evaluate(const ContactModel& cm, double dt) {
     const int n = count;
     for (int c = 0; c < n; ++c) {
       const double rr = std::sqrt(r2[c]);
