@@ -78,10 +78,12 @@ struct Rows<std::tuple<T...>, kRot> {
         }
         terms::PairOut o;
         (T::template add<kTorque>(c, e, o), ...);
+        // the partner's sum is complete in this block (else kept per entry for reduce_pairs)
+        const bool in_block = e.q < end && first[e.q] >= begin;
         // an open entry adds nothing when only contact terms act (a sum less +0 is itself)
         if constexpr (!kBeyondContact)
           if (!e.touching) {
-            if (!(e.q < end && first[e.q] >= begin)) {  // kept for reduce_pairs
+            if (!in_block) {
               w.ef[k].setZero();
               if constexpr (kTorque) w.ec[k].setZero();
             }
@@ -91,7 +93,7 @@ struct Rows<std::tuple<T...>, kRot> {
         if (o.overlap > max_ov * o.overlap_d) max_ov = o.overlap / o.overlap_d;
         fi += o.f;
         if constexpr (kTorque) ti -= si.a * o.c;
-        if (e.q < end && first[e.q] >= begin) {
+        if (in_block) {
           w.f[e.q] -= o.f;
           if constexpr (kTorque) w.t[e.q] -= e.aj * o.c;
         } else {
