@@ -47,6 +47,94 @@ struct Rows<std::tuple<T...>, kRot> {
 
   static void run(const Model& m, State& s, double dt, bool commit, int begin, int end,
                   double& max_overlap, void (*close)(const Model&, State&, int)) {
+    if constexpr (!kBeyondContact)
+      contacts_only(m, s, dt, commit, begin, end, max_overlap, close);
+    else
+      every_entry(m, s, dt, commit, begin, end, max_overlap, close);
+  }
+
+  // p's sum complete (every entry reaching it added): onto the particle, then close
+  [[gnu::always_inline]] static void finish_row(const Model& m, State& s, int begin, int p,
+                                                const Vec3& fi, const Vec3& ti,
+                                                void (*close)(const Model&, State&, int)) {
+    PairScratch& w = s.pair;
+    if (s.near.first_row[p] < begin) {  // reached from the block before: reduce_pairs
+      w.own_f[p] = fi;
+      if constexpr (kTorque) w.own_t[p] = ti;
+      return;
+    }
+    const int i = s.slot_id[p];
+    const Vec3 fp = w.f[p] + fi;
+    s.f[i] += fp;
+    w.f[p].setZero();
+    if constexpr (kTorque) {
+      const Vec3 tp = w.t[p] + ti;
+      s.torque[i] += tp;
+      w.t[p].setZero();
+    }
+    if (close) close(m, s, i);
+  }
+
+  // only contact terms act: an open entry adds nothing (a sum less +0 is itself), so the
+  // rows walk the batch's contacts, not the entries
+  static void contacts_only(const Model& m, State& s, double dt, bool commit, int begin, int end,
+                            double& max_overlap, void (*close)(const Model&, State&, int)) {
+    PairList& L = s.near;
+    PairScratch& w = s.pair;
+    const int* first = L.first_row.data();
+    terms::ContactBatch contacts;
+    const int k_last = L.offset[end];
+    contacts.k_end = L.offset[begin];
+    const terms::PairCtx c{m, w.hot.data(), w.mom.data(), L.hist.data(), dt, commit, &contacts};
+    // one block of every row completes every sum; else the entries whose partner's sum
+    // another block completes are kept per entry (reduce_pairs), zero when open
+    const bool whole = begin == 0 && end == static_cast<int>(L.offset.size()) - 1;
+    double max_ov = max_overlap;
+    for (int p = begin; p < end; ++p) {
+      const double ai = w.hot[p].a;
+      const int k1 = L.offset[p + 1];
+      if (!whole)
+        for (int k = L.offset[p]; k < k1; ++k) {
+          const int q = L.j[k];
+          if (!(q < end && first[q] >= begin)) {
+            w.ef[k].setZero();
+            if constexpr (kTorque) w.ec[k].setZero();
+          }
+        }
+      Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
+      for (;;) {
+        if (contacts.cursor == contacts.count) {  // batch used: scan on, unless p is done
+          if (contacts.k_end >= k1) break;
+          contacts.fill<kTorque, kFriction>(m, w.hot.data(), L, p, contacts.k_end, k_last, dt,
+                                            commit);
+          continue;
+        }
+        terms::Pair e;
+        e.k = contacts.k[contacts.cursor];
+        if (e.k >= k1) break;  // a later row's
+        e.p = p;
+        e.q = contacts.q[contacts.cursor];
+        e.ai = ai;
+        terms::PairOut o;
+        (T::template add<kTorque>(c, e, o), ...);
+        if (o.overlap > max_ov * o.overlap_d) max_ov = o.overlap / o.overlap_d;
+        fi += o.f;
+        if constexpr (kTorque) ti -= ai * o.c;
+        if (whole || (e.q < end && first[e.q] >= begin)) {
+          w.f[e.q] -= o.f;
+          if constexpr (kTorque) w.t[e.q] -= e.aj * o.c;
+        } else {
+          w.ef[e.k] = o.f;
+          if constexpr (kTorque) w.ec[e.k] = o.c;
+        }
+      }
+      finish_row(m, s, begin, p, fi, ti, close);
+    }
+    max_overlap = max_ov;
+  }
+
+  static void every_entry(const Model& m, State& s, double dt, bool commit, int begin, int end,
+                          double& max_overlap, void (*close)(const Model&, State&, int)) {
     PairList& L = s.near;
     PairScratch& w = s.pair;
     const int* first = L.first_row.data();
@@ -80,15 +168,6 @@ struct Rows<std::tuple<T...>, kRot> {
         (T::template add<kTorque>(c, e, o), ...);
         // the partner's sum is complete in this block (else kept per entry for reduce_pairs)
         const bool in_block = e.q < end && first[e.q] >= begin;
-        // an open entry adds nothing when only contact terms act (a sum less +0 is itself)
-        if constexpr (!kBeyondContact)
-          if (!e.touching) {
-            if (!in_block) {
-              w.ef[k].setZero();
-              if constexpr (kTorque) w.ec[k].setZero();
-            }
-            continue;
-          }
         // overlap / diameter against the largest so far, divided only when it is larger
         if (o.overlap > max_ov * o.overlap_d) max_ov = o.overlap / o.overlap_d;
         fi += o.f;
@@ -101,22 +180,7 @@ struct Rows<std::tuple<T...>, kRot> {
           if constexpr (kTorque) w.ec[k] = o.c;
         }
       }
-      if (first[p] < begin) {  // reached from the block before: reduce_pairs
-        w.own_f[p] = fi;
-        if constexpr (kTorque) w.own_t[p] = ti;
-        continue;
-      }
-      // every entry reaching p has been added: p's sum is complete
-      const int i = s.slot_id[p];
-      const Vec3 fp = w.f[p] + fi;
-      s.f[i] += fp;
-      w.f[p].setZero();
-      if constexpr (kTorque) {
-        const Vec3 tp = w.t[p] + ti;
-        s.torque[i] += tp;
-        w.t[p].setZero();
-      }
-      if (close) close(m, s, i);
+      finish_row(m, s, begin, p, fi, ti, close);
     }
     max_overlap = max_ov;
   }

@@ -31,6 +31,7 @@ struct ContactBatch {
   int k_end = 0;                   // entries before k_end are scanned
   // collected per contact
   alignas(64) int k[kCap];  // list entry
+  alignas(64) int q[kCap];  // its partner's slot
   alignas(64) double dx[kCap], dy[kCap], dz[kCap], r2[kCap];
   alignas(64) double ai[kCap], aj[kCap], mi[kCap], mj[kCap];
   alignas(64) double vx[kCap], vy[kCap], vz[kCap];  // v_i - v_j
@@ -56,7 +57,8 @@ struct ContactBatch {
     for (; e < k_last && count < kCap; ++e) {
       while (e >= L.offset[row + 1]) ++row;
       const PairSlot& si = hot[row];
-      const PairSlot& sj = hot[L.j[e]];
+      const int qe = L.j[e];
+      const PairSlot& sj = hot[qe];
       const double ex = si.x.x() - sj.x.x() - L.sx[e] * m.lx;
       const double ey = si.x.y() - sj.x.y() - L.sy[e] * m.ly;
       const double ez = si.x.z() - sj.x.z();
@@ -72,6 +74,7 @@ struct ContactBatch {
       }
       const int c = count++;
       k[c] = e;
+      q[c] = qe;
       dx[c] = ex, dy[c] = ey, dz[c] = ez, r2[c] = e2;
       ai[c] = si.a, aj[c] = sj.a, mi[c] = si.mass, mj[c] = sj.mass;
       vx[c] = si.v.x() - sj.v.x(), vy[c] = si.v.y() - sj.v.y(), vz[c] = si.v.z() - sj.v.z();
