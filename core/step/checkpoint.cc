@@ -340,18 +340,11 @@ void restore_checkpoint(const Model& m, std::string_view b, State& s, RunProgres
   // the constants in the storage order, and the per-slot constants and scratch
   // build_near_list sets beside the list (near_list.cc)
   apply_storage_order(m, s);
-  const ParticleProps& pp = s.props;
   s.slot_of.resize(n);
   for (int q = 0; q < n; ++q) s.slot_of[s.slot_id[q]] = q;
   if (!s.near.offset.empty()) index_partners(s.near, n, s.cell_next);
   PairScratch& w = s.pair;
-  w.hot.resize(n);
-  for (int q = 0; q < n; ++q) {
-    const int i = s.slot_id[q];
-    w.hot[q].x = s.x_at_build.empty() ? s.x[i] : s.x_at_build[i];
-    w.hot[q].a = pp.radius[i];
-    w.hot[q].mass = pp.mass.empty() ? 0.0 : pp.mass[i];
-  }
+  size_slots(m, s);
   if (m.threads > 1) {
     w.ef.resize(s.near.j.size());
     w.ec.resize(s.near.j.size());

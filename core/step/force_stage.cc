@@ -76,12 +76,12 @@ struct BodyRange<std::tuple<T...>> {
       Vec3* top_xi = m.on.tangential ? &s.top_hist[i] : nullptr;
       if (z < a)
         wall_contact(m, s, i, a - z, Vec3(0, 0, 1), wall_xi, dt, commit, s.f[i], ti, max_overlap);
-      else if (commit && wall_xi)
+      else if (commit && wall_xi && !wall_xi->isZero(0))  // mostly zero: no store then
         wall_xi->setZero();
       if (top > 0 && z > top - a)
         wall_contact(m, s, i, z - (top - a), Vec3(0, 0, -1), top_xi, dt, commit, s.f[i], ti,
                      max_overlap);
-      else if (commit && top_xi)
+      else if (commit && top_xi && !top_xi->isZero(0))
         top_xi->setZero();
       if (m.on.rotation) s.torque[i] += ti;
     }

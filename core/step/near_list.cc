@@ -99,6 +99,26 @@ void index_partners(PairList& L, int n, std::vector<int>& scratch) {
   for (int k = 0; k < entries; ++k) L.rev_k[scratch[L.j[k]]++] = k;
 }
 
+void size_slots(const Model& m, State& s) {
+  const int n = m.n;
+  PairScratch& w = s.pair;
+  const ParticleProps& pp = s.props;
+  w.x.resize(n);
+  w.a.resize(n);
+  w.mass.resize(n);
+  for (int p = 0; p < n; ++p) {
+    const int i = s.slot_id[p];
+    w.a[p] = pp.radius[i];
+    w.mass[p] = pp.mass.empty() ? 0.0 : pp.mass[i];
+  }
+  // the gathered copies (pair_loop.cc gather_slots), unless the state is read in place
+  if (!s.slots_are_storage) {
+    w.v.resize(n);
+    if (m.on.rotation) w.w.resize(n);
+    if (m.on.dipole) w.mom.resize(n);
+  }
+}
+
 void build_near_list(const Model& m, State& s, ThreadPool* pool, bool resort) {
   const int n = m.n;
   PairList& L = s.near;
@@ -142,31 +162,25 @@ void build_near_list(const Model& m, State& s, ThreadPool* pool, bool resort) {
   }
 
   // slots: the constants by slot, and the positions of this build
-  w.hot.resize(n);
-  const ParticleProps& pp = s.props;
-  for (int p = 0; p < n; ++p) {
-    const int i = s.slot_id[p];
-    w.hot[p].x = s.x[i];
-    w.hot[p].a = pp.radius[i];
-    w.hot[p].mass = pp.mass.empty() ? 0.0 : pp.mass[i];
-  }
+  size_slots(m, s);
+  for (int p = 0; p < n; ++p) w.x[p] = s.x[s.slot_id[p]];
 
   // entries: partners q > p in the stencil cells (cells hold contiguous slots), or p's
   // own images with a positive shift. rows are searched in chunks (any thread), each
   // into its own buffer, then copied into the list in row order.
   auto row = [&](int p, auto&& emit) {
     int ix, iy, iz;
-    g.cell_of(w.hot[p].x, ix, iy, iz);
-    const Vec3 xp = w.hot[p].x;
-    const double rp = w.hot[p].a + m.near_gap + m.skin;
+    g.cell_of(w.x[p], ix, iy, iz);
+    const Vec3 xp = w.x[p];
+    const double rp = w.a[p] + m.near_gap + m.skin;
     int count = 0;
     g.for_each_stencil_cell(ix, iy, iz, [&](int c, int shx, int shy) {
       const bool self_ok = shx > 0 || (shx == 0 && shy > 0);
       const Vec3 shift(shx * m.lx, shy * m.ly, 0.0);
       for (int q = std::max(s.cell_start[c], p); q < s.cell_start[c + 1]; ++q) {
         if (q == p && !self_ok) continue;
-        const double rc = rp + w.hot[q].a;
-        if ((xp - w.hot[q].x - shift).squaredNorm() >= rc * rc) continue;
+        const double rc = rp + w.a[q];
+        if ((xp - w.x[q] - shift).squaredNorm() >= rc * rc) continue;
         emit(q, static_cast<int8_t>(shx), static_cast<int8_t>(shy));
         ++count;
       }
@@ -235,7 +249,6 @@ void build_near_list(const Model& m, State& s, ThreadPool* pool, bool resort) {
   }
   if (static_cast<int>(w.f.size()) != n) w.f.assign(n, Vec3::Zero());
   if (static_cast<int>(w.t.size()) != n) w.t.assign(n, Vec3::Zero());
-  if (m.on.dipole) w.mom.resize(n);
 
   if (history) {
     L.hist.resize(entries);

@@ -247,7 +247,9 @@ void reserve_lists(const Model& m, State& s) {
     s.carry_h.reserve(near);
   }
   PairScratch& w = s.pair;
-  w.hot.reserve(n);
+  w.x.reserve(n);
+  w.a.reserve(n);
+  w.mass.reserve(n);
   w.f.assign(n, Vec3::Zero());
   w.t.assign(n, Vec3::Zero());
   if (m.on.dipole) {

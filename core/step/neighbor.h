@@ -33,6 +33,11 @@ void build_pair_list(const Model& m, State& s, PairList& list, double extra);
 // is re-sorted into the list's spatial order first (particle_order.h), slot == index.
 void build_near_list(const Model& m, State& s, ThreadPool* pool = nullptr, bool resort = false);
 
+// the pair loop's per-slot constants (radius, mass) from the slot order, and its copies
+// of the moving quantities when the state is not stored in the slots' order (state.h
+// PairScratch); build_near_list and a restored checkpoint call it.
+void size_slots(const Model& m, State& s);
+
 // the near list's entries by partner (rev_offset, rev_k) and the first row reaching each
 // slot (first_row), from its rows (state.h PairList); build_near_list and a restored
 // checkpoint call it. scratch: n ints.

@@ -19,16 +19,36 @@
 namespace magfilt {
 
 void gather_slots(const Model& m, State& s, int begin, int end) {
+  if (s.slots_are_storage) return;  // read in place (slot_view)
   PairScratch& w = s.pair;
   const bool rot = m.on.rotation, dip = m.on.dipole;
+  // sized at list builds and restores when the state is not in the slots' order; a state
+  // put back into id order since (the run's outputs) is sized here once
+  if (static_cast<int>(w.v.size()) != m.n) {
+    w.v.resize(m.n);
+    if (rot) w.w.resize(m.n);
+    if (dip) w.mom.resize(m.n);
+  }
   for (int p = begin; p < end; ++p) {
     const int id = s.slot_id[p];
-    PairSlot& h = w.hot[p];
-    h.x = s.x[id];
-    h.v = s.v[id];
-    if (rot) h.w = s.omega[id];
+    w.x[p] = s.x[id];
+    w.v[p] = s.v[id];
+    if (rot) w.w[p] = s.omega[id];
     if (dip) w.mom[p] = s.m[id];
   }
+}
+
+SlotView slot_view(const State& s) {
+  const PairScratch& w = s.pair;
+  SlotView v;
+  v.a = w.a.data();
+  v.mass = w.mass.data();
+  if (s.slots_are_storage) {
+    v.x = s.x.data(), v.v = s.v.data(), v.w = s.omega.data(), v.mom = s.m.data();
+  } else {
+    v.x = w.x.data(), v.v = w.v.data(), v.w = w.w.data(), v.mom = w.mom.data();
+  }
+  return v;
 }
 
 namespace {
@@ -85,13 +105,14 @@ struct Rows<std::tuple<T...>, kRot> {
     terms::ContactBatch contacts;
     const int k_last = L.offset[end];
     contacts.k_end = L.offset[begin];
-    const terms::PairCtx c{m, w.hot.data(), w.mom.data(), L.hist.data(), dt, commit, &contacts};
+    const SlotView sv = slot_view(s);
+    const terms::PairCtx c{m, sv, L.hist.data(), dt, commit, &contacts};
     // one block of every row completes every sum; else the entries whose partner's sum
     // another block completes are kept per entry (reduce_pairs), zero when open
     const bool whole = begin == 0 && end == static_cast<int>(L.offset.size()) - 1;
     double max_ov = max_overlap;
     for (int p = begin; p < end; ++p) {
-      const double ai = w.hot[p].a;
+      const double ai = sv.a[p];
       const int k1 = L.offset[p + 1];
       if (!whole)
         for (int k = L.offset[p]; k < k1; ++k) {
@@ -105,8 +126,7 @@ struct Rows<std::tuple<T...>, kRot> {
       for (;;) {
         if (contacts.cursor == contacts.count) {  // batch used: scan on, unless p is done
           if (contacts.k_end >= k1) break;
-          contacts.fill<kTorque, kFriction>(m, w.hot.data(), L, p, contacts.k_end, k_last, dt,
-                                            commit);
+          contacts.fill<kTorque, kFriction>(m, sv, L, p, contacts.k_end, k_last, dt, commit);
           continue;
         }
         terms::Pair e;
@@ -142,25 +162,26 @@ struct Rows<std::tuple<T...>, kRot> {
     terms::ContactBatch contacts;
     const int k_last = L.offset[end];
     contacts.k_end = L.offset[begin];
-    const terms::PairCtx c{m, w.hot.data(), w.mom.data(), L.hist.data(), dt, commit, &contacts};
+    const SlotView sv = slot_view(s);
+    const terms::PairCtx c{m, sv, L.hist.data(), dt, commit, &contacts};
     double max_ov = max_overlap;
     for (int p = begin; p < end; ++p) {
-      const PairSlot& si = w.hot[p];
+      const Vec3 xi = sv.x[p];
+      const double ai = sv.a[p];
       Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
       for (int k = L.offset[p]; k < L.offset[p + 1]; ++k) {
         if (k == contacts.k_end)
-          contacts.fill<kTorque, kFriction>(m, w.hot.data(), L, p, k, k_last, dt, commit);
+          contacts.fill<kTorque, kFriction>(m, sv, L, p, k, k_last, dt, commit);
         terms::Pair e;
         e.p = p;
         e.q = L.j[k];
         e.k = k;
-        e.ai = si.a;
+        e.ai = ai;
         // the contact terms read the batch (ContactNormal sets a_j); the terms beyond
         // contact need the geometry
         if constexpr (kBeyondContact) {
-          const PairSlot& sj = w.hot[e.q];
-          e.aj = sj.a;
-          e.d = si.x - sj.x - Vec3(L.sx[k] * m.lx, L.sy[k] * m.ly, 0.0);
+          e.aj = sv.a[e.q];
+          e.d = xi - sv.x[e.q] - Vec3(L.sx[k] * m.lx, L.sy[k] * m.ly, 0.0);
           e.r2 = e.d.squaredNorm();
           e.r = std::sqrt(e.r2);
         }
@@ -171,7 +192,7 @@ struct Rows<std::tuple<T...>, kRot> {
         // overlap / diameter against the largest so far, divided only when it is larger
         if (o.overlap > max_ov * o.overlap_d) max_ov = o.overlap / o.overlap_d;
         fi += o.f;
-        if constexpr (kTorque) ti -= si.a * o.c;
+        if constexpr (kTorque) ti -= ai * o.c;
         if (in_block) {
           w.f[e.q] -= o.f;
           if constexpr (kTorque) w.t[e.q] -= e.aj * o.c;
@@ -214,7 +235,7 @@ void reduce_pairs(const Model& m, State& s, int begin, int end,
   for (int q = begin; q < end; ++q) {
     if (L.first_row[q] >= begin) continue;  // completed by its block's rows
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-    const double a = w.hot[q].a;
+    const double a = w.a[q];
     for (int r = L.rev_offset[q]; r < L.rev_offset[q + 1]; ++r) {
       const int k = L.rev_k[r];
       f -= w.ef[k];

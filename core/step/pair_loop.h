@@ -11,8 +11,12 @@ namespace magfilt {
 class ThreadPool;
 
 // gathers the slots (positions, velocities, spins, moments in the list's spatial order)
-// for slots [begin, end) (pair_loop.cc).
+// for slots [begin, end) (pair_loop.cc), unless the state is stored in the slots' order.
 void gather_slots(const Model& m, State& s, int begin, int end);
+
+// the particles as the pair loop reads them by slot: the state's arrays in place, or the
+// gathered copies.
+SlotView slot_view(const State& s);
 
 // rows [begin, end) of the near list, one block of a pass (any partition of [0, n) into
 // blocks gives the same bits). the force of an entry goes to its partner's slot sum

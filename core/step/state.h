@@ -44,24 +44,26 @@ struct PairList {
   int size() const { return static_cast<int>(j.size()); }
 };
 
-// what the pair loop reads of one particle, in the spatial order of the last list build:
-// position and radius first (every list entry reads them), velocity, mass and spin
-// second (entries in contact only). 96 bytes, 1.5 cache lines; gathered from the state's
-// per-quantity arrays at every force evaluation (pair_loop.cc).
-struct PairSlot {
-  Vec3 x;
-  double a;
-  Vec3 v;
-  double mass;
-  Vec3 w;
-  double pad;
+// what the pair loop reads of the particles, by slot (the spatial order of the last list
+// build): positions, velocities and spins, radii and masses. with the state stored in the
+// slots' order (State::slots_are_storage) these are the state's own arrays, read in place;
+// else copies gathered by slot at every force evaluation (pair_loop.cc gather_slots).
+struct SlotView {
+  const Vec3* x = nullptr;
+  const Vec3* v = nullptr;
+  const Vec3* w = nullptr;  // rotation on only
+  const double* a = nullptr;
+  const double* mass = nullptr;
+  const Vec3* mom = nullptr;  // dipoles on only
 };
 
-// the slots and the pair sums of the near loop (pair_loop.h).
+// the slots' copies and the pair sums of the near loop (pair_loop.h).
 struct PairScratch {
-  std::vector<PairSlot> hot;  // slots
-  std::vector<Vec3> mom;      // moments per slot (dipoles on)
-  std::vector<Vec3> f, t;     // pair force and torque per slot, zero outside a pass
+  // gathered by slot when the state is not in the slots' order (x: also the list build's
+  // positions by slot)
+  std::vector<Vec3> x, v, w, mom;
+  std::vector<double> a, mass;  // radius and mass by slot (set at list builds)
+  std::vector<Vec3> f, t;       // pair force and torque per slot, zero outside a pass
   // threaded loop: the rows' own sums and the per-entry results (force on the row
   // particle, n x F_t) of the slots an earlier block reaches (only those are written)
   std::vector<Vec3> own_f, own_t;

@@ -50,20 +50,21 @@ struct ContactBatch {
   // scans the entries from k_first (of row `row`) on, up to k_last or kCap contacts, and
   // evaluates them (docs/physics.md §4). an open entry's spring is dropped here (commit).
   template <bool kRot, bool kTangential>
-  void fill(const Model& m, const PairSlot* hot, PairList& L, int row, int k_first, int k_last,
+  void fill(const Model& m, const SlotView& sv, PairList& L, int row, int k_first, int k_last,
             double dt, bool commit) {
     count = 0, cursor = 0;
     int e = k_first;
     for (; e < k_last && count < kCap; ++e) {
       while (e >= L.offset[row + 1]) ++row;
-      const PairSlot& si = hot[row];
       const int qe = L.j[e];
-      const PairSlot& sj = hot[qe];
-      const double ex = si.x.x() - sj.x.x() - L.sx[e] * m.lx;
-      const double ey = si.x.y() - sj.x.y() - L.sy[e] * m.ly;
-      const double ez = si.x.z() - sj.x.z();
+      const Vec3& xi = sv.x[row];
+      const Vec3& xj = sv.x[qe];
+      const double ex = xi.x() - xj.x() - L.sx[e] * m.lx;
+      const double ey = xi.y() - xj.y() - L.sy[e] * m.ly;
+      const double ez = xi.z() - xj.z();
       const double e2 = ex * ex + ey * ey + ez * ez;
-      const double rc = si.a + sj.a;
+      const double a_i = sv.a[row], a_j = sv.a[qe];
+      const double rc = a_i + a_j;
       if (e2 >= rc * rc) {
         if constexpr (kTangential) {
           // an open entry's spring is mostly zero already: no store then
@@ -76,12 +77,14 @@ struct ContactBatch {
       k[c] = e;
       q[c] = qe;
       dx[c] = ex, dy[c] = ey, dz[c] = ez, r2[c] = e2;
-      ai[c] = si.a, aj[c] = sj.a, mi[c] = si.mass, mj[c] = sj.mass;
-      vx[c] = si.v.x() - sj.v.x(), vy[c] = si.v.y() - sj.v.y(), vz[c] = si.v.z() - sj.v.z();
+      ai[c] = a_i, aj[c] = a_j, mi[c] = sv.mass[row], mj[c] = sv.mass[qe];
+      const Vec3 &vi = sv.v[row], &vj = sv.v[qe];
+      vx[c] = vi.x() - vj.x(), vy[c] = vi.y() - vj.y(), vz[c] = vi.z() - vj.z();
       if constexpr (kRot) {
-        wx[c] = si.a * si.w.x() + sj.a * sj.w.x();
-        wy[c] = si.a * si.w.y() + sj.a * sj.w.y();
-        wz[c] = si.a * si.w.z() + sj.a * sj.w.z();
+        const Vec3 &wi = sv.w[row], &wj = sv.w[qe];
+        wx[c] = a_i * wi.x() + a_j * wj.x();
+        wy[c] = a_i * wi.y() + a_j * wj.y();
+        wz[c] = a_i * wi.z() + a_j * wj.z();
       }
       if constexpr (kTangential) {
         const Vec3& h = L.hist[e];

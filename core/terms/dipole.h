@@ -57,11 +57,12 @@ struct MagneticDipole {
     if (p.r2 >= rs * rs) return;
     const double inv_r = 1.0 / p.r;  // the loop sets p.r for terms beyond contact
     if (c.m.on.mutual_dipole) {
-      out.f += laws::dipole_force_r(c.mom[p.p], c.mom[p.q], p.d, inv_r);
+      out.f += laws::dipole_force_r(c.slots.mom[p.p], c.slots.mom[p.q], p.d, inv_r);
     } else {
       // fixed moments along the field: |m_i| |m_j| = m_i.m_j
-      const double k = c.m.dipole_pair_k > 0 ? c.m.dipole_pair_k
-                                             : laws::kDipoleForceConst * c.mom[p.p].dot(c.mom[p.q]);
+      const double k = c.m.dipole_pair_k > 0
+                           ? c.m.dipole_pair_k
+                           : laws::kDipoleForceConst * c.slots.mom[p.p].dot(c.slots.mom[p.q]);
       out.f += laws::dipole_force_aligned(c.m.mag.dir, k, p.d, inv_r);
     }
   }

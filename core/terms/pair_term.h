@@ -47,13 +47,13 @@ struct PairOut {
 
 struct ContactBatch;  // terms/contact_batch.h
 
-// context of the loop: the model, the slots, the moments by slot, the step, and the
-// contacts evaluated ahead of the entries (ContactNormal, ContactTangential read them).
+// context of the loop: the model, the particles by slot (with their moments), the step,
+// and the contacts evaluated ahead of the entries (ContactNormal, ContactTangential read
+// them).
 struct PairCtx {
   const Model& m;
-  const PairSlot* hot;
-  const Vec3* mom;  // dipoles on only
-  Vec3* hist;       // tangential springs per entry (friction on only)
+  SlotView slots;
+  Vec3* hist;  // tangential springs per entry (friction on only)
   double dt;
   bool commit;  // false: predictor evaluation, history not changed
   ContactBatch* contacts;

@@ -20,10 +20,29 @@ namespace {
 
 using Eigen::Vector3d;
 
+// one particle as the reference law reads it
+struct Slot {
+  Vector3d x, v, w;
+  double a = 0, mass = 0;
+};
+
 struct Scene {
   Model m;
-  std::vector<PairSlot> slots;
+  std::vector<Slot> slots;
   PairList list;
+  // the slots as the pair loop reads them (state.h SlotView)
+  std::vector<Vec3> x, v, w;
+  std::vector<double> a, mass;
+  SlotView view() {
+    x.clear(), v.clear(), w.clear(), a.clear(), mass.clear();
+    for (const Slot& p : slots) {
+      x.push_back(p.x), v.push_back(p.v), w.push_back(p.w);
+      a.push_back(p.a), mass.push_back(p.mass);
+    }
+    SlotView sv;
+    sv.x = x.data(), sv.v = v.data(), sv.w = w.data(), sv.a = a.data(), sv.mass = mass.data();
+    return sv;
+  }
 };
 
 // particle 0 and 1 each with a row of `per_row` partners around them; about half touch
@@ -41,11 +60,10 @@ Scene make_scene(int per_row, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1, 1);
   auto slot = [&](const Vector3d& x, double a) {
-    PairSlot p;
+    Slot p;
     p.x = x, p.a = a, p.mass = 2500 * 4.0 / 3.0 * M_PI * a * a * a;
     p.v = 1e-3 * Vector3d(u(rng), u(rng), u(rng));
     p.w = 1e2 * Vector3d(u(rng), u(rng), u(rng));
-    p.pad = 0;
     return p;
   };
   // the two row particles; the second sits at the periodic edge (its partners are images)
@@ -87,8 +105,8 @@ struct Expected {
 // the law contact by contact, from the definitions
 Expected reference(const Scene& s, int row, int e, double dt) {
   Expected x;
-  const PairSlot& si = s.slots[row];
-  const PairSlot& sj = s.slots[s.list.j[e]];
+  const Slot& si = s.slots[row];
+  const Slot& sj = s.slots[s.list.j[e]];
   const Vector3d d = si.x - sj.x - Vector3d(s.list.sx[e] * s.m.lx, s.list.sy[e] * s.m.ly, 0);
   const double r = d.norm();
   if (r >= si.a + sj.a) return x;
@@ -117,6 +135,7 @@ TEST(ContactBatch, SameForcesAsTheLawContactByContact) {
   for (unsigned seed : {1u, 2u, 3u}) {
     Scene s = make_scene(3 * terms::ContactBatch::kCap / 2, seed);
     const PairList before = s.list;
+    const SlotView sv = s.view();
     terms::ContactBatch b;
     int touching = 0, slid = 0, fills = 0;
     const int k_last = s.list.offset[2];
@@ -124,7 +143,7 @@ TEST(ContactBatch, SameForcesAsTheLawContactByContact) {
     for (int row = 0; row < 2; ++row)
       for (int e = s.list.offset[row]; e < s.list.offset[row + 1]; ++e) {
         if (e == b.k_end) {
-          b.fill<true, true>(s.m, s.slots.data(), s.list, row, e, k_last, dt, true);
+          b.fill<true, true>(s.m, sv, s.list, row, e, k_last, dt, true);
           ++fills;
         }
         // the reference reads the springs as they were before the step
