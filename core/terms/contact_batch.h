@@ -19,7 +19,7 @@
 #if defined(__clang__)
 #define MAGFILT_VECTOR_CLONES
 #else
-#define MAGFILT_VECTOR_CLONES [[gnu::target_clones("avx2", "default")]]
+#define MAGFILT_VECTOR_CLONES [[gnu::target_clones("avx512f", "avx2", "default")]]
 #endif
 
 namespace magfilt::terms {
