@@ -1,7 +1,10 @@
 // csv.cc: CSV header and rows from a record message's descriptor.
 #include "io/csv.h"
 
+#include <algorithm>
 #include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
@@ -19,8 +22,20 @@ void check_record_field(const pb::FieldDescriptor& f) {
 }
 
 std::string shortest_double(double v) {
+  // the fewest significant digits (6 to 17) of "%.*g" that read back as v. the shortest
+  // round-trip digit string (std::to_chars) has P digits: no precision below P can read
+  // back, so the search starts at max(6, P) and almost always ends there (one format and
+  // one parse per value instead of up to twelve of each).
   char buf[40];
-  for (int prec = 6; prec <= 17; ++prec) {
+  int prec = 6;
+  if (std::isfinite(v)) {
+    char digits[40];
+    const auto r = std::to_chars(digits, digits + sizeof digits, v, std::chars_format::scientific);
+    int p = 0;
+    for (const char* c = digits; c < r.ptr && *c != 'e'; ++c) p += *c >= '0' && *c <= '9';
+    prec = std::clamp(p, 6, 17);
+  }
+  for (; prec <= 17; ++prec) {
     std::snprintf(buf, sizeof buf, "%.*g", prec, v);
     if (std::strtod(buf, nullptr) == v) break;
   }

@@ -1,6 +1,13 @@
 // io_test.cc: --set parsing and application, scene JSON, canonical JSON, sha256, CSV.
 #include <gtest/gtest.h>
 
+#include <cfloat>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <random>
+
 #include <nlohmann/json.hpp>
 
 #include "io/csv.h"
@@ -199,6 +206,44 @@ TEST(Csv, RowsMatchTheHeaderAndRoundTrip) {
   p.set_vz_m_per_s(2);
   EXPECT_EQ(particles_csv_header(), "id,diameter_m,x_m,y_m,z_m,vx_m_per_s,vy_m_per_s,vz_m_per_s\n");
   EXPECT_EQ(particles_csv_row(p), "5,1e-05,0.5,0.25,0.0001,-1,0,2\n");
+}
+
+// the text of every double is the one a search over every precision 6-17 of "%.*g"
+// finds first (the format files written before have): random bit patterns over the whole
+// range, subnormals, powers of two (their round-trip interval is lopsided), and values
+// that need 6, 15, 16 or 17 digits.
+TEST(Csv, ShortestDoubleIsTheFirstPrecisionThatReadsBack) {
+  auto search = [](double v) {
+    char buf[40];
+    for (int prec = 6; prec <= 17; ++prec) {
+      std::snprintf(buf, sizeof buf, "%.*g", prec, v);
+      if (std::strtod(buf, nullptr) == v) break;
+    }
+    return std::string(buf);
+  };
+  std::vector<double> values = {0.0,       -0.0,    1.0,     0.1,      0.1 + 0.2,         1e-5,
+                                2.5e-7,    1e300,   1e-310,  5e-324,   1.0 / 3,           123456.0,
+                                1234567.0, DBL_MAX, DBL_MIN, -DBL_MAX, 9007199254740993.0};
+  for (int e = -1074; e <= 1023; e += 7) values.push_back(std::ldexp(1.0, e));
+  std::mt19937_64 rng(12345);
+  for (int k = 0; k < 20000; ++k) {
+    const uint64_t bits = rng();
+    double v;
+    std::memcpy(&v, &bits, sizeof v);
+    if (std::isfinite(v)) values.push_back(v);
+    values.push_back(std::uniform_real_distribution<double>(-1, 1)(rng));
+    const double rounded = std::round(1e6 * values.back()) / 1e6;  // 6 digits or fewer
+    values.push_back(rounded);
+    values.push_back(std::nextafter(rounded, 2.0));  // 16-17 digits
+  }
+  int checked = 0;
+  for (const double v : values) {
+    ASSERT_EQ(shortest_double(v), search(v)) << std::hexfloat << v;
+    ++checked;
+  }
+  EXPECT_GT(checked, 60000);
+  EXPECT_EQ(shortest_double(INFINITY), "inf");
+  EXPECT_EQ(shortest_double(-INFINITY), "-inf");
 }
 
 }  // namespace
