@@ -4,7 +4,9 @@
 // particles' ids, also when the spatial order, the storage order (particle_order.h), the
 // row owning the pair, or a periodic wrap changed.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdint>
 
 #include "core/step/cell_grid.h"
 #include "core/step/neighbor.h"
@@ -29,17 +31,20 @@ inline Canon canonical(int a, int b, int sx, int sy) {
 
 // the springs of the current list (before the new order), by lower id into the carry
 // buckets. a wrap since the last build moved particle a by wrap_s[a] box lengths, so the
-// old image (b, s) of a is now (b, s - wrap_s[a] + wrap_s[b]).
-void collect_springs(const Model& m, State& s) {
+// old image (b, s) of a is now (b, s - wrap_s[a] + wrap_s[b]). rows are counted and filled
+// in chunks (any thread; shared counters); each bucket is then sorted by (other id, shift),
+// so the buckets are the same for any thread count.
+void collect_springs(const Model& m, State& s, ThreadPool* pool) {
   const int n = m.n;
   const PairList& L = s.near;
   s.carry_off.assign(n + 1, 0);
   if (static_cast<int>(L.offset.size()) != n + 1 || L.hist.size() != L.j.size() ||
       static_cast<int>(s.slot_id.size()) != n)
     return;
+  const bool shared = pool && pool->chunks_for(n) > 1;
   const bool wrapped = static_cast<int>(s.wrap_sx.size()) == n;
-  auto each = [&](auto&& f) {
-    for (int p = 0; p < n; ++p)
+  auto each = [&](int begin, int end, auto&& f) {
+    for (int p = begin; p < end; ++p)
       for (int k = L.offset[p]; k < L.offset[p + 1]; ++k) {
         if (L.hist[k].isZero(0.0)) continue;
         const int a = s.slot_id[p], b = s.slot_id[L.j[k]];  // storage indices
@@ -51,7 +56,9 @@ void collect_springs(const Model& m, State& s) {
         f(canonical(s.id[a], s.id[b], sx, sy), L.hist[k]);
       }
   };
-  each([&](const Canon& c, const Vec3&) { ++s.carry_off[c.lo + 1]; });
+  for_particles(pool, n, [&](int begin, int end) {
+    each(begin, end, [&](const Canon& c, const Vec3&) { bump(s.carry_off[c.lo + 1], shared); });
+  });
   for (int i = 0; i < n; ++i) s.carry_off[i + 1] += s.carry_off[i];
   const int total = s.carry_off[n];
   s.carry_j.resize(total);
@@ -60,12 +67,29 @@ void collect_springs(const Model& m, State& s) {
   s.carry_h.resize(total);
   s.cell_next.resize(n);
   std::copy(s.carry_off.begin(), s.carry_off.end() - 1, s.cell_next.begin());
-  each([&](const Canon& c, const Vec3& h) {
-    const int e = s.cell_next[c.lo]++;
-    s.carry_j[e] = c.hi;
-    s.carry_sx[e] = static_cast<int8_t>(c.sx);
-    s.carry_sy[e] = static_cast<int8_t>(c.sy);
-    s.carry_h[e] = c.sign * h;
+  for_particles(pool, n, [&](int begin, int end) {
+    each(begin, end, [&](const Canon& c, const Vec3& h) {
+      const int e = bump(s.cell_next[c.lo], shared);
+      s.carry_j[e] = c.hi;
+      s.carry_sx[e] = static_cast<int8_t>(c.sx);
+      s.carry_sy[e] = static_cast<int8_t>(c.sy);
+      s.carry_h[e] = c.sign * h;
+    });
+  });
+  // a bucket holds a particle's few contacts: insertion sort by (other id, sx, sy)
+  auto key = [&](int e) {
+    return (int64_t(s.carry_j[e]) << 16) | (int64_t(s.carry_sx[e] + 128) << 8) |
+           int64_t(s.carry_sy[e] + 128);
+  };
+  for_particles(pool, n, [&](int begin, int end) {
+    for (int lo = begin; lo < end; ++lo)
+      for (int a = s.carry_off[lo] + 1; a < s.carry_off[lo + 1]; ++a)
+        for (int b = a; b > s.carry_off[lo] && key(b) < key(b - 1); --b) {
+          std::swap(s.carry_j[b], s.carry_j[b - 1]);
+          std::swap(s.carry_sx[b], s.carry_sx[b - 1]);
+          std::swap(s.carry_sy[b], s.carry_sy[b - 1]);
+          std::swap(s.carry_h[b], s.carry_h[b - 1]);
+        }
   });
 }
 
@@ -80,23 +104,41 @@ Vec3 carried_spring(const State& s, int a, int b, int sx, int sy) {
 
 }  // namespace
 
-void index_partners(PairList& L, int n, std::vector<int>& scratch) {
+void index_partners(PairList& L, int n, std::vector<int>& scratch, ThreadPool* pool) {
   // entries by partner, in increasing entry order, and the first row reaching each slot
-  // (pair_loop.cc pair_rows, reduce_pairs)
+  // (pair_loop.cc pair_rows, reduce_pairs): counted and filled by rows in chunks (any
+  // thread; shared counters), then each partner's entries sorted, so the index is the
+  // same for any thread count
   const int entries = L.size();
+  const bool shared = pool && pool->chunks_for(n) > 1;
   L.rev_offset.assign(n + 1, 0);
-  L.first_row.assign(n, n);
-  for (int p = 0; p < n; ++p)
-    for (int k = L.offset[p]; k < L.offset[p + 1]; ++k) {
-      const int q = L.j[k];
-      ++L.rev_offset[q + 1];
-      L.first_row[q] = std::min(L.first_row[q], p);
-    }
+  L.first_row.resize(n);
+  for_particles(pool, n, [&](int begin, int end) {
+    for (int k = L.offset[begin]; k < L.offset[end]; ++k) bump(L.rev_offset[L.j[k] + 1], shared);
+  });
   for (int q = 0; q < n; ++q) L.rev_offset[q + 1] += L.rev_offset[q];
   L.rev_k.resize(entries);
   scratch.resize(n);
   std::copy(L.rev_offset.begin(), L.rev_offset.end() - 1, scratch.begin());
-  for (int k = 0; k < entries; ++k) L.rev_k[scratch[L.j[k]]++] = k;
+  for_particles(pool, n, [&](int begin, int end) {
+    for (int k = L.offset[begin]; k < L.offset[end]; ++k)
+      L.rev_k[bump(scratch[L.j[k]], shared)] = k;
+  });
+  for_particles(pool, n, [&](int begin, int end) {
+    for (int q = begin; q < end; ++q) {
+      const int lo = L.rev_offset[q], hi = L.rev_offset[q + 1];
+      for (int a = lo + 1; a < hi; ++a)  // a slot's few partners: insertion sort
+        for (int b = a; b > lo && L.rev_k[b] < L.rev_k[b - 1]; --b)
+          std::swap(L.rev_k[b], L.rev_k[b - 1]);
+      // the row holding the lowest entry: the last row starting at or before it
+      L.first_row[q] =
+          lo == hi
+              ? n
+              : static_cast<int>(std::upper_bound(L.offset.begin(), L.offset.end(), L.rev_k[lo]) -
+                                 L.offset.begin()) -
+                    1;
+    }
+  });
 }
 
 void build_near_list(const Model& m, State& s, ThreadPool* pool, bool resort) {
@@ -104,7 +146,8 @@ void build_near_list(const Model& m, State& s, ThreadPool* pool, bool resort) {
   PairList& L = s.near;
   PairScratch& w = s.pair;
   const bool history = m.on.tangential;
-  if (history) collect_springs(m, s);
+  if (history) collect_springs(m, s, pool);
+  const bool shared = pool && pool->chunks_for(n) > 1;
 
   // spatial order: counting sort by cell, then ids increasing within a cell (the storage
   // order within a cell is the id order unless the state was re-sorted since)
@@ -114,42 +157,52 @@ void build_near_list(const Model& m, State& s, ThreadPool* pool, bool resort) {
   const int ncell = g.cells();
   s.cell_start.assign(ncell + 1, 0);
   s.cell_next.resize(n);
-  for (int id = 0; id < n; ++id) {
-    int ix, iy, iz;
-    g.cell_of(s.x[id], ix, iy, iz);
-    s.cell_next[id] = g.index(ix, iy, iz);
-    ++s.cell_start[s.cell_next[id] + 1];
-  }
+  for_particles(pool, n, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      int ix, iy, iz;
+      g.cell_of(s.x[i], ix, iy, iz);
+      s.cell_next[i] = g.index(ix, iy, iz);
+      bump(s.cell_start[s.cell_next[i] + 1], shared);
+    }
+  });
   for (int c = 0; c < ncell; ++c) s.cell_start[c + 1] += s.cell_start[c];
   s.cell_head.resize(ncell);
   std::copy(s.cell_start.begin(), s.cell_start.end() - 1, s.cell_head.begin());
   s.slot_id.resize(n);
-  for (int i = 0; i < n; ++i) s.slot_id[s.cell_head[s.cell_next[i]]++] = i;
-  for (int c = 0; c < ncell; ++c)  // cells hold a few particles: insertion sort by id
-    for (int a = s.cell_start[c] + 1; a < s.cell_start[c + 1]; ++a)
-      for (int b = a; b > s.cell_start[c] && s.id[s.slot_id[b]] < s.id[s.slot_id[b - 1]]; --b)
-        std::swap(s.slot_id[b], s.slot_id[b - 1]);
+  for_particles(pool, n, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) s.slot_id[bump(s.cell_head[s.cell_next[i]], shared)] = i;
+  });
+  // cells hold a few particles: insertion sort by id (whatever order the threads filled
+  // them in)
+  for_particles(pool, ncell, [&](int begin, int end) {
+    for (int c = begin; c < end; ++c)
+      for (int a = s.cell_start[c] + 1; a < s.cell_start[c + 1]; ++a)
+        for (int b = a; b > s.cell_start[c] && s.id[s.slot_id[b]] < s.id[s.slot_id[b - 1]]; --b)
+          std::swap(s.slot_id[b], s.slot_id[b - 1]);
+  });
   // the state re-sorted into this order: slot p is storage index p
   if (resort) {
     permute_storage(s, s.slot_id, pool);
     for (int p = 0; p < n; ++p) s.slot_id[p] = p;
   }
   s.slot_of.resize(n);
-  s.slots_are_storage = true;
-  for (int p = 0; p < n; ++p) {
-    s.slot_of[s.slot_id[p]] = p;
-    s.slots_are_storage = s.slots_are_storage && s.slot_id[p] == p;
-  }
-
-  // slots: the constants by slot, and the positions of this build
   w.hot.resize(n);
   const ParticleProps& pp = s.props;
-  for (int p = 0; p < n; ++p) {
-    const int i = s.slot_id[p];
-    w.hot[p].x = s.x[i];
-    w.hot[p].a = pp.radius[i];
-    w.hot[p].mass = pp.mass.empty() ? 0.0 : pp.mass[i];
-  }
+  std::atomic<bool> moved{false};  // some slot is not its storage index
+  // slots: the constants by slot, and the positions of this build
+  for_particles(pool, n, [&](int begin, int end) {
+    bool same = true;
+    for (int p = begin; p < end; ++p) {
+      const int i = s.slot_id[p];
+      s.slot_of[i] = p;
+      same = same && i == p;
+      w.hot[p].x = s.x[i];
+      w.hot[p].a = pp.radius[i];
+      w.hot[p].mass = pp.mass.empty() ? 0.0 : pp.mass[i];
+    }
+    if (!same) moved.store(true, std::memory_order_relaxed);
+  });
+  s.slots_are_storage = !moved.load(std::memory_order_relaxed);
 
   // entries: partners q > p in the stencil cells (cells hold contiguous slots), or p's
   // own images with a positive shift. rows are searched in chunks (any thread), each
@@ -224,7 +277,7 @@ void build_near_list(const Model& m, State& s, ThreadPool* pool, bool resort) {
   }
   const int entries = L.size();
 
-  index_partners(L, n, s.cell_next);
+  index_partners(L, n, s.cell_next, pool);
 
   // per-entry and per-slot scratch of the pair loop (sized within the reservation)
   if (m.threads > 1 || !w.ef.empty()) {

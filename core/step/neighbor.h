@@ -35,8 +35,8 @@ void build_near_list(const Model& m, State& s, ThreadPool* pool = nullptr, bool 
 
 // the near list's entries by partner (rev_offset, rev_k) and the first row reaching each
 // slot (first_row), from its rows (state.h PairList); build_near_list and a restored
-// checkpoint call it. scratch: n ints.
-void index_partners(PairList& near, int n, std::vector<int>& scratch);
+// checkpoint call it. scratch: n ints. on the pool when given (the same index).
+void index_partners(PairList& near, int n, std::vector<int>& scratch, ThreadPool* pool = nullptr);
 
 // the tangential spring of the contact of particles (ids) i and j, seen from i (zero when
 // they are not in contact); for tests and diagnostics, O(list size).

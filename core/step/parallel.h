@@ -140,6 +140,12 @@ class ThreadPool {
   alignas(64) std::atomic<uint32_t> gen_{0};
 };
 
+// c++ (returns the old value): atomic when other threads may add to c at once (a count or a
+// cursor of a bucket fill), else a plain increment.
+inline int bump(int& c, bool shared) {
+  return shared ? __atomic_fetch_add(&c, 1, __ATOMIC_RELAXED) : c++;
+}
+
 // f(begin, end) over [0, n): in chunks on the pool, or at once on this thread without one.
 template <class F>
 void for_particles(ThreadPool* pool, int n, F&& f) {
