@@ -22,13 +22,6 @@ void grow(std::vector<T>& v, size_t n) {
   if (v.size() < n) v.resize(n);
 }
 
-// exact windowed solid fraction phi_W(z) of the selected spheres (cake.h), window clipped
-// at the medium
-double window_fraction(const SphereSet& s, double area, double wall_z, double window, double z) {
-  const double lo = std::max(z - 0.5 * window, wall_z);
-  return solid_volume_between(s, lo, z + 0.5 * window) / (area * window);
-}
-
 }  // namespace
 
 void CakeScratch::reserve(size_t n, double max_height, double d_mean, const CakeParams& p) {
@@ -41,6 +34,7 @@ void CakeScratch::reserve(size_t n, double max_height, double d_mean, const Cake
   solid.reserve(slabs);
   eps.reserve(slabs);
   prefix.reserve(slabs + 1);
+  near_band.reserve(n);
 }
 
 double cake_height(const SphereSet& s, double lx, double ly, double wall_z, double window,
@@ -78,10 +72,29 @@ double cake_height(const SphereSet& s, double lx, double ly, double wall_z, doub
   int k = slabs.n;
   while (k > 0 && sampled(k) < target) --k;
   double a = wall_z + k * dz, b = a + dz;
-  // bisection on the exact (continuous) phi_W between the two boundaries
+  // bisection on the exact (continuous) phi_W between the two boundaries. every window of
+  // it lies within [max(a - W/2, wall_z), b + W/2]: a sphere wholly below or wholly above
+  // that band adds exactly zero to each window's solid volume (its two cap heights clamp
+  // to the same value), so the sums run over the others alone, in the same order (the
+  // same bits; the band holds a few layers of a tall bed)
+  const double band_lo = std::max(a - 0.5 * window, wall_z), band_hi = b + 0.5 * window;
+  sc.near_band.clear();
+  for (size_t i = 0; i < s.z.size(); ++i) {
+    if (!s.selected(i)) continue;
+    const double base = s.z[i] - s.r[i];
+    const double h_hi = std::clamp(band_hi - base, 0.0, 2.0 * s.r[i]);
+    const double h_lo = std::clamp(band_lo - base, 0.0, 2.0 * s.r[i]);
+    if (h_hi > 0.0 && h_lo < 2.0 * s.r[i]) sc.near_band.push_back(static_cast<int>(i));
+  }
+  auto band_fraction = [&](double z) {  // window_fraction over the band's spheres
+    const double lo = std::max(z - 0.5 * window, wall_z), hi = z + 0.5 * window;
+    double v = 0.0;
+    for (const int i : sc.near_band) v += sphere_volume_between(s.z[i], s.r[i], lo, hi);
+    return v / (area * window);
+  };
   for (int it = 0; it < 60 && b - a > 1e-9 * dz; ++it) {
     const double c = 0.5 * (a + b);
-    (window_fraction(s, area, wall_z, window, c) >= target ? a : b) = c;
+    (band_fraction(c) >= target ? a : b) = c;
   }
   return 0.5 * (a + b) - wall_z;
 }

@@ -68,6 +68,7 @@ struct CakeScratch {
   std::vector<int> parent;
   std::vector<uint8_t> touch;
   std::vector<double> z, solid, eps, prefix;
+  std::vector<int> near_band;  // the spheres the height's bisection windows can reach
   // sizes everything for n particles and a bed up to max_height [m] with the given mean
   // diameter, so that later calls allocate nothing.
   void reserve(size_t n, double max_height, double d_mean, const struct CakeParams& p);

@@ -2,8 +2,11 @@
 // height and cake porosity.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -147,6 +150,63 @@ TEST(FiltrationCake, CakeHeightOfLatticeBed) {
                                "geometry: top of the loose sphere, (layers + 1) d",
                                (layers + 1) * kD, c2.top, 1e-9 * kD, false, "m");
   }
+}
+
+// the height's bisection sums the windows over the spheres near the surface only; the
+// definition (cake.h) sums every selected sphere. a random polydisperse bed 12 d tall below a
+// sparse suspension, some spheres deselected: the same bits as the definition evaluated over
+// every sphere (the slab sampling, then the bisection of the exact phi_W).
+TEST(FiltrationCake, CakeHeightOverTheSurfaceBandIsTheDefinitionToTheBit) {
+  const double lx = 8 * kD, ly = 8 * kD;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<double> z, r;
+  std::vector<uint8_t> sel;
+  for (int i = 0; i < 1500; ++i) {
+    r.push_back(kD * (0.35 + 0.3 * u(rng)));
+    // a bed 12 d tall and a sparse suspension of a tenth of the spheres up to 20 d above it
+    z.push_back(kD * (i % 10 ? 12 * u(rng) : 12 + 8 * u(rng)));
+    sel.push_back(u(rng) < 0.9);
+  }
+  const SphereSet set{z, r, sel};
+  // the definition, over every selected sphere
+  auto reference = [&](double window, double threshold, int per_window) {
+    double top = -INFINITY;
+    for (size_t i = 0; i < z.size(); ++i)
+      if (set.selected(i)) top = std::max(top, z[i] + r[i]);
+    const double dz = window / per_window;
+    const Slabs slabs{0.0, dz, static_cast<int>(std::ceil(top / dz)) + per_window + 1};
+    std::vector<double> eps(slabs.n), solid(slabs.n), prefix(slabs.n + 1, 0.0);
+    porosity_profile(set, lx, ly, slabs, {eps, {}, solid});
+    for (int k = 0; k < slabs.n; ++k) prefix[k + 1] = prefix[k] + solid[k];
+    auto sampled = [&](int k) {
+      const int lo = std::max(0, k - per_window / 2), hi = std::min(slabs.n, k + per_window / 2);
+      return (prefix[hi] - prefix[lo]) / (lx * ly * window);
+    };
+    double phi_max = 0;
+    for (int k = 0; k <= slabs.n; ++k) phi_max = std::max(phi_max, sampled(k));
+    const double target = threshold * phi_max;
+    int k = slabs.n;
+    while (k > 0 && sampled(k) < target) --k;
+    double a = k * dz, b = a + dz;
+    for (int it = 0; it < 60 && b - a > 1e-9 * dz; ++it) {
+      const double c = 0.5 * (a + b), lo = std::max(c - 0.5 * window, 0.0);
+      (solid_volume_between(set, lo, c + 0.5 * window) / (lx * ly * window) >= target ? a : b) = c;
+    }
+    return 0.5 * (a + b);
+  };
+  CakeScratch sc;
+  for (const double window : {0.5 * kD, kD, 3 * kD})
+    for (const double threshold : {0.3, 0.5, 0.8}) {
+      const double h = cake_height(set, lx, ly, 0.0, window, threshold, 8, sc);
+      EXPECT_GT(h, 5 * kD);
+      // the band holds a part of the bed only (what makes it cheaper)
+      EXPECT_LT(sc.near_band.size(), z.size() / 2) << window / kD << " d, " << threshold;
+      const double want = reference(window, threshold, 8);
+      EXPECT_EQ(std::memcmp(&h, &want, sizeof h), 0)
+          << std::hexfloat << h << " against " << want << " (" << window / kD << " d, " << threshold
+          << ")";
+    }
 }
 
 }  // namespace
