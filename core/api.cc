@@ -150,9 +150,11 @@ RunOutcome run_impl(const v1::Scene& scene, RunSink& sink, const Model* compiled
   double next_sample = 0;
   double wall_before = 0;  // wall time of the attempts before a resume [s]
   ResultBuilder results(m, filtration::pore_flow_setting(scene));
+  // the threads of the current step (the pool, or none while the run steps alone)
+  ThreadPool* step_pool = pool;
   auto sample = [&] {
     // without flow nothing in the step needs the cake: analysed when a sample shows it
-    if (!m.on.flow) analysis_stage(m, s);
+    if (!m.on.flow) analysis_stage(m, s, step_pool);
     const v1::Sample x = take_sample(m, s, ++seq);
     results.add_sample(x);
     sink.on_sample(x);
@@ -219,12 +221,13 @@ RunOutcome run_impl(const v1::Scene& scene, RunSink& sink, const Model* compiled
   };
   std::string stop;
   for (;;) {
-    step(m, s, pool_for_step());
+    step_pool = pool_for_step();
+    step(m, s, step_pool);
     // the kinetic energy feeds the health check and the samples
     // a dt predicted unstable (numerics.allow_unstable) is watched every step: it blows up
     // within a few steps, before the analysis interval would see it
     const bool watch = (s.step % m.every_analysis == 0) || (m.allow_unstable && m.dt > m.dt_stable);
-    if (watch || s.t >= next_sample) s.kinetic_energy = kinetic_energy(m, s);
+    if (watch || s.t >= next_sample) s.kinetic_energy = kinetic_energy(m, s, step_pool);
     if (watch || s.max_overlap_rel > m.contact.max_overlap_rel) {
       int culprit = -1;
       const Health h = check_health(m, s, v_limit, culprit);
@@ -247,7 +250,7 @@ RunOutcome run_impl(const v1::Scene& scene, RunSink& sink, const Model* compiled
     // the flow stage stops the surface at the cake top (the medium without cake)
     // (a last cake analysis: every solid the surface has pressed onto the cake is cake)
     if (m.stop_surface_meets_cake && s.flow.surface_met_cake) {
-      analysis_stage(m, s);
+      analysis_stage(m, s, step_pool);
       stop = "surface_meets_cake";
       break;
     }
@@ -267,8 +270,8 @@ RunOutcome run_impl(const v1::Scene& scene, RunSink& sink, const Model* compiled
     }
   }
   if (!stop.empty()) {
-    s.kinetic_energy = kinetic_energy(m, s);
-    if (!m.on.flow) analysis_stage(m, s);  // the result's cake is the final state's
+    s.kinetic_energy = kinetic_energy(m, s, step_pool);
+    if (!m.on.flow) analysis_stage(m, s, step_pool);  // the result's cake is the final state's
     if (seq == 0 || s.t > next_sample - m.sample_interval + 1e-3 * m.dt) sample();
     out.status = RunOutcome::Status::kSucceeded;
   }

@@ -414,6 +414,7 @@ State make_state(const Model& m) {
   for (auto* v : {&s.a1, &s.a2, &s.v1, &s.v2, &s.xs, &s.vs}) v->assign(n, Vec3::Zero());
   s.flow.liquid_height = m.liquid_height0;
   s.flow.pressure = m.flow.dp;
+  if (m.threads > 1) s.energy_terms.reserve(2 * static_cast<size_t>(n));
   init_storage(m, s);
   reserve_lists(m, s);
   return s;

@@ -47,7 +47,7 @@ void update_measured_tortuosity(const Model& m, State& s, std::span<const Vec3> 
 
 // the particles are read by id (particle_order.h): the sums run in the same order for any
 // storage order, and in_cake is by id.
-void analysis_stage(const Model& m, State& s) {
+void analysis_stage(const Model& m, State& s, ThreadPool* /*pool*/) {
   FlowState& f = s.flow;
   const int n = m.n;
   if (static_cast<int>(s.in_cake.size()) != n) {

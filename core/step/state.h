@@ -189,6 +189,7 @@ struct State {
   // diagnostics
   double max_overlap_rel = 0;  // largest overlap / smaller diameter at the last force call
   double kinetic_energy = 0;
+  std::vector<double> energy_terms;  // its terms by id, when summed on the pool (2 n)
 };
 
 }  // namespace magfilt

@@ -3,16 +3,33 @@
 #include "core/step/force_stage.h"
 #include "core/step/integrate.h"
 #include "core/step/neighbor.h"
+#include "core/step/parallel.h"
 
 namespace magfilt {
 
-// summed by particle id (the same bits in any storage order)
-double kinetic_energy(const Model& m, const State& s) {
+// summed by particle id (the same bits in any storage order). on the pool the terms are
+// computed by chunks of ids and summed here in the same order (the same bits for any
+// thread count)
+double kinetic_energy(const Model& m, State& s, ThreadPool* pool) {
+  auto translation = [&](int id) { return 0.5 * m.mass[id] * s.v[s.index_of[id]].squaredNorm(); };
+  auto rotation = [&](int id) {
+    return 0.5 / m.inv_inertia[id] * s.omega[s.index_of[id]].squaredNorm();
+  };
   double e = 0;
-  for (int id = 0; id < m.n; ++id) e += 0.5 * m.mass[id] * s.v[s.index_of[id]].squaredNorm();
-  if (m.on.rotation)
-    for (int id = 0; id < m.n; ++id)
-      e += 0.5 / m.inv_inertia[id] * s.omega[s.index_of[id]].squaredNorm();
+  if (!pool || pool->chunks_for(m.n) <= 1) {
+    for (int id = 0; id < m.n; ++id) e += translation(id);
+    if (m.on.rotation)
+      for (int id = 0; id < m.n; ++id) e += rotation(id);
+    return e;
+  }
+  std::vector<double>& t = s.energy_terms;
+  t.resize(static_cast<size_t>(m.on.rotation ? 2 : 1) * m.n);
+  for_particles(pool, m.n, [&](int begin, int end) {
+    for (int id = begin; id < end; ++id) t[id] = translation(id);
+    if (m.on.rotation)
+      for (int id = begin; id < end; ++id) t[m.n + id] = rotation(id);
+  });
+  for (const double x : t) e += x;
   return e;
 }
 
@@ -32,11 +49,11 @@ void update_moments(const Model& m, State& s) {
 void initialize(const Model& m, State& s, ThreadPool* pool) {
   rebuild_lists(m, s, pool);
   update_moments(m, s);
-  analysis_stage(m, s);
+  analysis_stage(m, s, pool);
   if (m.on.flow) flow_stage(m, s);
   s.far_step = -1;
   compute_forces(m, s, m.dt, false, pool);
-  s.kinetic_energy = kinetic_energy(m, s);
+  s.kinetic_energy = kinetic_energy(m, s, pool);
 }
 
 void step(const Model& m, State& s, ThreadPool* pool) {
@@ -57,7 +74,7 @@ void step(const Model& m, State& s, ThreadPool* pool) {
   // cake surface, porosity (paper: "analyzing the filtration results"): the flow's cake
   // resistance and stop condition need it at its interval; a scene without flow uses it
   // only for its samples and result (api.cc runs it there)
-  if (m.on.flow && s.step % m.every_analysis == 0) analysis_stage(m, s);
+  if (m.on.flow && s.step % m.every_analysis == 0) analysis_stage(m, s, pool);
 }
 
 }  // namespace magfilt

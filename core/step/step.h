@@ -23,8 +23,10 @@ void update_moments(const Model& m, State& s);  // mutual-dipole model (docs/phy
 // filtrate volume and the liquid surface advance every step with the current u.
 void flow_stage(const Model& m, State& s);
 void advance_filtrate(const Model& m, State& s);
-void analysis_stage(const Model& m, State& s);  // analysis_stage.cc
+void analysis_stage(const Model& m, State& s, ThreadPool* pool = nullptr);  // analysis_stage.cc
 
-double kinetic_energy(const Model& m, const State& s);
+// translational + rotational kinetic energy [J], summed by particle id (the same bits for
+// any storage order and thread count); on the pool when given
+double kinetic_energy(const Model& m, State& s, ThreadPool* pool = nullptr);
 
 }  // namespace magfilt

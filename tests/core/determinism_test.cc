@@ -54,6 +54,7 @@ struct Outcome {
   uint64_t hash;
   int parts;
   int contacts;
+  double energy;  // the kinetic energy summed on the run's threads
 };
 
 Outcome run(int threads, uint64_t seed) {
@@ -68,7 +69,8 @@ Outcome run(int threads, uint64_t seed) {
   for (int k = 0; k < 2500; ++k) step(m, s, p);
   int contacts = 0;
   for (int k = 0; k < s.near.size(); ++k) contacts += !s.near.hist[k].isZero(0.0);
-  return {hash_state(s), p ? p->last_parts() : 1, contacts};
+  const int parts = p ? p->last_parts() : 1;
+  return {hash_state(s), parts, contacts, kinetic_energy(m, s, p)};
 }
 
 TEST(Determinism, BitIdenticalForAnyThreadCountAndSameSeed) {
@@ -83,6 +85,11 @@ TEST(Determinism, BitIdenticalForAnyThreadCountAndSameSeed) {
   EXPECT_EQ(two.hash, one.hash);
   EXPECT_EQ(three.hash, one.hash);
   EXPECT_EQ(again.hash, one.hash);
+  // the kinetic energy's terms computed by chunks on the threads, summed in id order
+  EXPECT_GT(one.energy, 0.0);
+  EXPECT_EQ(std::memcmp(&two.energy, &one.energy, sizeof(double)), 0) << two.energy - one.energy;
+  EXPECT_EQ(std::memcmp(&three.energy, &one.energy, sizeof(double)), 0)
+      << three.energy - one.energy;
   // another seed: other sizes/positions, another state (the hash sees the state)
   EXPECT_NE(run(1, 8).hash, one.hash);
 }
