@@ -1,6 +1,7 @@
 #include "core/step/force_stage.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -9,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "core/laws/contact.h"
+#include "core/step/neighbor.h"
 #include "core/step/pair_loop.h"
 #include "core/step/parallel.h"
 #include "core/terms/lists.h"
@@ -139,6 +141,11 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
     s.far_step = s.step;
   }
   const BodyFn body_terms = body_fn(m);
+  // the skin criterion of the next step's list check, taken here when the pass moves the
+  // particles (their last move before that check), while they are in the cache
+  const bool skin_in_pass =
+      open_in_pass && (s.step + 1) % m.every_neighbor == 0 && s.x_at_build.size() == s.x.size();
+  std::atomic<bool> moved{false};
   // one pass over the particles (body terms, walls, the held far part, the slots) in
   // blocks that stay in the cache, then one over the pair rows, which completes each
   // particle's force as its row ends (close finishes it there)
@@ -146,14 +153,22 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
     for (int b = begin; b < end; b += kPassBlock) {
       const int e = std::min(end, b + kPassBlock);
       if (open_in_pass) open(m, s, b, e);
+      if (skin_in_pass && moved_beyond_half_skin(m, s, b, e))
+        moved.store(true, std::memory_order_relaxed);
       body_terms(m, s, dt, commit, b, e, ov);
       gather_slots(m, s, b, e);
     }
+  };
+  auto record_skin = [&] {
+    if (!skin_in_pass) return;
+    s.moved_step = s.step + 1;
+    s.moved = moved.load(std::memory_order_relaxed);
   };
   // the threaded loop needs the per-entry results (sized for numerics.threads > 1)
   if (!pool || pool->chunks_for(n) <= 1 || s.pair.ef.size() != s.near.j.size()) {
     double ov = 0;
     first(0, n, ov);
+    record_skin();
     pair_rows(m, s, dt, commit, 0, n, ov, close_in_rows);
     close_after();
     s.max_overlap_rel = ov;
@@ -169,24 +184,29 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
     first(begin, end, slot[chunk].value);
   };
   pool->for_chunks(n, chunk_first);
+  record_skin();
   const int chunks = pool->chunks_for(n);
   // one block of rows per thread (pool->row_split(): equal shares of the list's entries at
-  // first, then of the time the blocks took)
+  // first, then of the time the blocks took), in one job: a block's rows, then, once every
+  // block before it has finished its rows, the sums of its slots that those reach
+  // (reduce_pairs reads their kept entries; nothing a later block's rows read or write)
   BalancedSplit& split = pool->row_split();
   split.prepare(n, std::min(pool->threads(), std::max(1, n / kMinItemsPerThread)),
                 s.near.offset.data());
+  std::atomic<uint32_t> rows_done[BalancedSplit::kMaxParts];
+  for (int b = 0; b < split.parts(); ++b) rows_done[b].store(0, std::memory_order_relaxed);
   auto rows = [&](int block, int, int) {
     const auto t0 = std::chrono::steady_clock::now();
     pair_rows(m, s, dt, commit, split.begin(block), split.end(block), slot[block].value,
               close_in_rows);
     split.record(block,
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  };
-  pool->for_chunks(split.parts(), rows, 1);
-  auto reduce = [&](int block, int, int) {
+    rows_done[block].store(1, std::memory_order_release);
+    rows_done[block].notify_all();
+    for (int b = 0; b < block; ++b) wait_at_least(rows_done[b], 1);
     reduce_pairs(m, s, split.begin(block), split.end(block), close_in_rows);
   };
-  pool->for_chunks(split.parts(), reduce, 1);
+  pool->for_chunks(split.parts(), rows, 1);
   split.rebalance();
   close_after();
   double ov = 0;

@@ -275,13 +275,17 @@ void reserve_lists(const Model& m, State& s) {
   s.cell_next.reserve(n);
 }
 
-bool lists_need_rebuild(const Model& m, const State& s, ThreadPool* pool) {
+bool moved_beyond_half_skin(const Model& m, const State& s, int begin, int end) {
   const double lim2 = 0.25 * m.skin * m.skin;
-  auto moved = [&](int begin, int end) {
-    for (int i = begin; i < end; ++i)
-      if ((s.x[i] - s.x_at_build[i]).squaredNorm() > lim2) return true;
-    return false;
-  };
+  for (int i = begin; i < end; ++i)
+    if ((s.x[i] - s.x_at_build[i]).squaredNorm() > lim2) return true;
+  return false;
+}
+
+bool lists_need_rebuild(const Model& m, const State& s, ThreadPool* pool) {
+  // found by the last step's force stage as it moved the particles
+  if (s.moved_step == s.step) return s.moved;
+  auto moved = [&](int begin, int end) { return moved_beyond_half_skin(m, s, begin, end); };
   if (!pool || pool->chunks_for(m.n) <= 1) return moved(0, m.n);
   PartSlot* flag = pool->chunk_slots();
   auto body = [&](int c, int begin, int end) { flag[c].value = moved(begin, end) ? 1 : 0; };

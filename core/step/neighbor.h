@@ -43,8 +43,13 @@ void index_partners(PairList& near, int n, std::vector<int>& scratch, ThreadPool
 Vec3 contact_spring(const State& s, int i, int j);
 
 // largest displacement since the last build > skin/2: the lists must be rebuilt. on the
-// pool when given.
+// pool when given; the answer the force stage found for this step (s.moved_step) when it
+// moved the particles itself.
 bool lists_need_rebuild(const Model& m, const State& s, ThreadPool* pool = nullptr);
+
+// whether a particle of storage indices [begin, end) moved more than skin/2 since the last
+// build (the criterion of lists_need_rebuild over a part of the particles)
+bool moved_beyond_half_skin(const Model& m, const State& s, int begin, int end);
 
 // reserves every list, its scratch and the cell grid for the densest state the scene can
 // reach (a random close packing, solid fraction 0.64, over the whole liquid height), so

@@ -45,6 +45,11 @@ inline uint32_t wait_change(const std::atomic<uint32_t>& a, uint32_t old) {
 }
 }  // namespace
 
+void wait_at_least(const std::atomic<uint32_t>& a, uint32_t value) {
+  uint32_t v = a.load(std::memory_order_acquire);
+  while (v < value) v = wait_change(a, v);
+}
+
 void BalancedSplit::prepare(int n, int parts, const int* w) {
   parts = std::clamp(parts, 1, kMaxParts);
   if (n == n_ && parts == parts_) return;

@@ -146,6 +146,10 @@ inline int bump(int& c, bool shared) {
   return shared ? __atomic_fetch_add(&c, 1, __ATOMIC_RELAXED) : c++;
 }
 
+// waits until a holds at least `value` (spinning briefly, then yielding, then blocking, as
+// the pool's workers wait); the writer raises it with a release store and notify_all().
+void wait_at_least(const std::atomic<uint32_t>& a, uint32_t value);
+
 // f(begin, end) over [0, n): in chunks on the pool, or at once on this thread without one.
 template <class F>
 void for_particles(ThreadPool* pool, int n, F&& f) {

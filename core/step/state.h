@@ -149,6 +149,10 @@ struct State {
   // neighbour lists and the positions at the last build (for the skin criterion)
   PairList near, far;
   std::vector<Vec3> x_at_build, x_at_far_build;
+  // the skin criterion (neighbor.h lists_need_rebuild) as the force stage found it, for the
+  // start of step moved_step (-1: not known; the criterion is then evaluated)
+  int64_t moved_step = -1;
+  bool moved = false;
   std::vector<int> cell_head, cell_next;  // cell-list scratch
   std::vector<int> wrap_sx, wrap_sy;      // box lengths each particle moved by at the last wrap
   // spatial order of the near list (cells, particle ids increasing within a cell, at the

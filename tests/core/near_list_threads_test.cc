@@ -3,7 +3,8 @@
 // whichever thread runs a chunk) gives the same list, bit for bit, as one thread: the
 // spatial order, the entries, the carried springs, the carry buckets and the partner
 // index with its first rows. a frictional settling bed with loaded springs, rebuilt many
-// times over (each build a new interleaving of the threads), in both storage orders.
+// times over (each build a new interleaving of the threads), in both storage orders; the
+// skin criterion as the force stage takes it.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -108,6 +109,33 @@ TEST(NearListThreads, SameListAndCarriedSpringsForAnyThreadCountInCellOrder) {
 
 TEST(NearListThreads, SameListAndCarriedSpringsForAnyThreadCountById) {
   expect_same_builds("STORAGE_BY_ID");
+}
+
+// the skin criterion the force stage takes as it moves the particles (for the next step's
+// list check) is the criterion over the whole state at that check, on one thread and on
+// two, and it is known at every check of a velocity Verlet run
+TEST(NearListThreads, SkinCriterionFromTheForceStageIsTheStatesOwn) {
+  for (const int threads : {1, 2}) {
+    const Model m = settling_model(threads, "STORAGE_SPATIAL");
+    State s = make_state(m);
+    std::optional<ThreadPool> pool;
+    if (threads > 1) pool.emplace(threads);
+    ThreadPool* p = pool ? &*pool : nullptr;
+    initialize(m, s, p);
+    int checks = 0, moved = 0;
+    for (int k = 0; k < 3000; ++k) {
+      if (s.step > 0 && s.step % m.every_neighbor == 0) {
+        ASSERT_EQ(s.moved_step, s.step) << threads << " threads, step " << s.step;
+        ASSERT_EQ(s.moved, moved_beyond_half_skin(m, s, 0, m.n)) << "step " << s.step;
+        ++checks;
+        moved += s.moved;
+      }
+      step(m, s, p);
+    }
+    EXPECT_GT(checks, 100) << threads;
+    EXPECT_GT(moved, 5) << threads;           // lists rebuilt on its answer
+    EXPECT_GT(checks - moved, 5) << threads;  // and kept
+  }
 }
 
 }  // namespace
