@@ -32,8 +32,8 @@ inline Canon canonical(int a, int b, int sx, int sy) {
 // the springs of the current list (before the new order), by lower id into the carry
 // buckets. a wrap since the last build moved particle a by wrap_s[a] box lengths, so the
 // old image (b, s) of a is now (b, s - wrap_s[a] + wrap_s[b]). rows are counted and filled
-// in chunks (any thread; shared counters); each bucket is then sorted by (other id, shift),
-// so the buckets are the same for any thread count.
+// in chunks (any thread; shared counters): the order within a bucket may differ between
+// runs on threads, the spring a lookup finds does not (a pair image is in one bucket once).
 void collect_springs(const Model& m, State& s, ThreadPool* pool) {
   const int n = m.n;
   const PairList& L = s.near;
@@ -76,21 +76,6 @@ void collect_springs(const Model& m, State& s, ThreadPool* pool) {
       s.carry_h[e] = c.sign * h;
     });
   });
-  // a bucket holds a particle's few contacts: insertion sort by (other id, sx, sy)
-  auto key = [&](int e) {
-    return (int64_t(s.carry_j[e]) << 16) | (int64_t(s.carry_sx[e] + 128) << 8) |
-           int64_t(s.carry_sy[e] + 128);
-  };
-  for_particles(pool, n, [&](int begin, int end) {
-    for (int lo = begin; lo < end; ++lo)
-      for (int a = s.carry_off[lo] + 1; a < s.carry_off[lo + 1]; ++a)
-        for (int b = a; b > s.carry_off[lo] && key(b) < key(b - 1); --b) {
-          std::swap(s.carry_j[b], s.carry_j[b - 1]);
-          std::swap(s.carry_sx[b], s.carry_sx[b - 1]);
-          std::swap(s.carry_sy[b], s.carry_sy[b - 1]);
-          std::swap(s.carry_h[b], s.carry_h[b - 1]);
-        }
-  });
 }
 
 // the carried spring of the pair image (a, b, shift) seen from a (zero if new)
@@ -107,14 +92,19 @@ Vec3 carried_spring(const State& s, int a, int b, int sx, int sy) {
 void index_partners(PairList& L, int n, std::vector<int>& scratch, ThreadPool* pool) {
   // entries by partner, in increasing entry order, and the first row reaching each slot
   // (pair_loop.cc pair_rows, reduce_pairs): counted and filled by rows in chunks (any
-  // thread; shared counters), then each partner's entries sorted, so the index is the
-  // same for any thread count
+  // thread; shared counters); on threads each partner's entries are then sorted, so the
+  // index is the same for any thread count
   const int entries = L.size();
   const bool shared = pool && pool->chunks_for(n) > 1;
   L.rev_offset.assign(n + 1, 0);
-  L.first_row.resize(n);
+  L.first_row.assign(n, n);
   for_particles(pool, n, [&](int begin, int end) {
-    for (int k = L.offset[begin]; k < L.offset[end]; ++k) bump(L.rev_offset[L.j[k] + 1], shared);
+    for (int p = begin; p < end; ++p)
+      for (int k = L.offset[p]; k < L.offset[p + 1]; ++k) {
+        const int q = L.j[k];
+        bump(L.rev_offset[q + 1], shared);
+        lower_to(L.first_row[q], p, shared);
+      }
   });
   for (int q = 0; q < n; ++q) L.rev_offset[q + 1] += L.rev_offset[q];
   L.rev_k.resize(entries);
@@ -124,20 +114,13 @@ void index_partners(PairList& L, int n, std::vector<int>& scratch, ThreadPool* p
     for (int k = L.offset[begin]; k < L.offset[end]; ++k)
       L.rev_k[bump(scratch[L.j[k]], shared)] = k;
   });
+  // one thread fills every partner's entries in increasing order already
+  if (!shared) return;
   for_particles(pool, n, [&](int begin, int end) {
-    for (int q = begin; q < end; ++q) {
-      const int lo = L.rev_offset[q], hi = L.rev_offset[q + 1];
-      for (int a = lo + 1; a < hi; ++a)  // a slot's few partners: insertion sort
-        for (int b = a; b > lo && L.rev_k[b] < L.rev_k[b - 1]; --b)
+    for (int q = begin; q < end; ++q)  // a slot's few partners: insertion sort
+      for (int a = L.rev_offset[q] + 1; a < L.rev_offset[q + 1]; ++a)
+        for (int b = a; b > L.rev_offset[q] && L.rev_k[b] < L.rev_k[b - 1]; --b)
           std::swap(L.rev_k[b], L.rev_k[b - 1]);
-      // the row holding the lowest entry: the last row starting at or before it
-      L.first_row[q] =
-          lo == hi
-              ? n
-              : static_cast<int>(std::upper_bound(L.offset.begin(), L.offset.end(), L.rev_k[lo]) -
-                                 L.offset.begin()) -
-                    1;
-    }
   });
 }
 

@@ -1,8 +1,8 @@
 // near_list_threads_test.cc: a near-list build on the pool (the cell sort, the slots, the
 // spring carry-over by lower id and the partner index, filled through shared counters by
 // whichever thread runs a chunk) gives the same list, bit for bit, as one thread: the
-// spatial order, the entries, the carried springs, the carry buckets and the partner
-// index with its first rows. a frictional settling bed with loaded springs, rebuilt many
+// spatial order, the entries, the carried springs and the partner index with its first
+// rows. a frictional settling bed with loaded springs, rebuilt many
 // times over (each build a new interleaving of the threads), in both storage orders; the
 // skin criterion as the force stage takes it.
 #include <gtest/gtest.h>
@@ -54,17 +54,15 @@ struct Built {
   std::vector<std::vector<unsigned char>> parts;
   int springs = 0;  // nonzero carried springs
 };
-const char* const kParts[] = {"slot_id", "offset",     "j",        "sx",        "sy",
-                              "hist",    "rev_offset", "rev_k",    "first_row", "carry_off",
-                              "carry_j", "carry_sx",   "carry_sy", "carry_h"};
+const char* const kParts[] = {"slot_id", "offset",     "j",     "sx",        "sy",
+                              "hist",    "rev_offset", "rev_k", "first_row", "carry_off"};
 
 Built snapshot(const State& s) {
   const PairList& L = s.near;
   Built b;
-  b.parts = {bytes(s.slot_id),   bytes(L.offset),    bytes(L.j),          bytes(L.sx),
-             bytes(L.sy),        bytes(L.hist),      bytes(L.rev_offset), bytes(L.rev_k),
-             bytes(L.first_row), bytes(s.carry_off), bytes(s.carry_j),    bytes(s.carry_sx),
-             bytes(s.carry_sy),  bytes(s.carry_h)};
+  b.parts = {bytes(s.slot_id),   bytes(L.offset),   bytes(L.j),          bytes(L.sx),
+             bytes(L.sy),        bytes(L.hist),     bytes(L.rev_offset), bytes(L.rev_k),
+             bytes(L.first_row), bytes(s.carry_off)};
   for (const Vec3& h : L.hist) b.springs += !h.isZero(0.0);
   return b;
 }
@@ -92,12 +90,13 @@ std::vector<Built> builds(int threads, const std::string& storage, int rebuilds)
 void expect_same_builds(const std::string& storage) {
   const std::vector<Built> one = builds(1, storage, 1);
   ASSERT_EQ(one.size(), 1u);
+  ASSERT_EQ(one[0].parts.size(), std::size(kParts));
   // the bed is in contact and the springs are loaded (the carry-over has work to do)
   EXPECT_GT(one[0].springs, 1000) << storage << " springs " << one[0].springs;
   for (const int threads : {2, 3}) {
     const std::vector<Built> many = builds(threads, storage, 25);
     for (size_t r = 0; r < many.size(); ++r)
-      for (size_t k = 0; k < std::size(kParts); ++k)
+      for (size_t k = 0; k < many[r].parts.size(); ++k)
         ASSERT_TRUE(many[r].parts[k] == one[0].parts[k])
             << kParts[k] << " differs on " << threads << " threads, build " << r << ", " << storage;
   }
