@@ -9,6 +9,7 @@
 #include "core/filtration/porosity.h"
 #include "core/filtration/tortuosity.h"
 #include "core/model/time_scales.h"
+#include "core/step/parallel.h"
 #include "core/step/particle_order.h"
 #include "core/step/step.h"
 
@@ -46,8 +47,9 @@ void update_measured_tortuosity(const Model& m, State& s, std::span<const Vec3> 
 }  // namespace
 
 // the particles are read by id (particle_order.h): the sums run in the same order for any
-// storage order, and in_cake is by id.
-void analysis_stage(const Model& m, State& s, ThreadPool* /*pool*/) {
+// storage order, and in_cake is by id. the union-find and the profiles run on this thread;
+// only per-particle copies use the pool.
+void analysis_stage(const Model& m, State& s, ThreadPool* pool) {
   FlowState& f = s.flow;
   const int n = m.n;
   if (static_cast<int>(s.in_cake.size()) != n) {
@@ -88,7 +90,9 @@ void analysis_stage(const Model& m, State& s, ThreadPool* /*pool*/) {
     f.porosity_profile.assign(layers, 1.0);
     s.sauter_profile.assign(layers, 0.0);
   }
-  for (int i = 0; i < n; ++i) s.z_scratch[i] = x[i].z();
+  for_particles(pool, n, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) s.z_scratch[i] = x[i].z();
+  });
   const filtration::SphereSet set{s.z_scratch, m.radius, s.in_cake};
   const filtration::Slabs slabs{0.0, f.profile_dz, layers};
   filtration::porosity_profile(set, m.lx, m.ly, slabs, {f.porosity_profile, s.sauter_profile, {}});
