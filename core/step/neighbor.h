@@ -40,16 +40,21 @@ void size_slots(const Model& m, State& s);
 
 // the near list's entries by partner (rev_offset, rev_k) and the first row reaching each
 // slot (first_row), from its rows (state.h PairList); build_near_list and a restored
-// checkpoint call it. scratch: n ints.
-void index_partners(PairList& near, int n, std::vector<int>& scratch);
+// checkpoint call it. scratch: n ints. on the pool when given (the same index).
+void index_partners(PairList& near, int n, std::vector<int>& scratch, ThreadPool* pool = nullptr);
 
 // the tangential spring of the contact of particles (ids) i and j, seen from i (zero when
 // they are not in contact); for tests and diagnostics, O(list size).
 Vec3 contact_spring(const State& s, int i, int j);
 
 // largest displacement since the last build > skin/2: the lists must be rebuilt. on the
-// pool when given.
+// pool when given; the answer the force stage found for this step (s.moved_step) when it
+// moved the particles itself.
 bool lists_need_rebuild(const Model& m, const State& s, ThreadPool* pool = nullptr);
+
+// whether a particle of storage indices [begin, end) moved more than skin/2 since the last
+// build (the criterion of lists_need_rebuild over a part of the particles)
+bool moved_beyond_half_skin(const Model& m, const State& s, int begin, int end);
 
 // reserves every list, its scratch and the cell grid for the densest state the scene can
 // reach (a random close packing, solid fraction 0.64, over the whole liquid height), so
