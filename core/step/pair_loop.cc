@@ -95,6 +95,24 @@ struct Rows<std::tuple<T...>, kRot> {
     if (close) close(m, s, i);
   }
 
+  // one entry's result into the row's sums and the partner's: at once when the partner's
+  // sum completes in this block, else kept per entry for reduce_pairs
+  [[gnu::always_inline]] static void add_entry(PairScratch& w, bool in_block, const terms::Pair& e,
+                                               const terms::PairOut& o, Vec3& fi, Vec3& ti,
+                                               double& max_ov) {
+    // overlap / diameter against the largest so far, divided only when it is larger
+    if (o.overlap > max_ov * o.overlap_d) max_ov = o.overlap / o.overlap_d;
+    fi += o.f;
+    if constexpr (kTorque) ti -= e.ai * o.c;
+    if (in_block) {
+      w.f[e.q] -= o.f;
+      if constexpr (kTorque) w.t[e.q] -= e.aj * o.c;
+    } else {
+      w.ef[e.k] = o.f;
+      if constexpr (kTorque) w.ec[e.k] = o.c;
+    }
+  }
+
   // only contact terms act: an open entry adds nothing (a sum less +0 is itself), so the
   // rows walk the batch's contacts, not the entries
   static void contacts_only(const Model& m, State& s, double dt, bool commit, int begin, int end,
@@ -137,22 +155,14 @@ struct Rows<std::tuple<T...>, kRot> {
         e.ai = ai;
         terms::PairOut o;
         (T::template add<kTorque>(c, e, o), ...);
-        if (o.overlap > max_ov * o.overlap_d) max_ov = o.overlap / o.overlap_d;
-        fi += o.f;
-        if constexpr (kTorque) ti -= ai * o.c;
-        if (whole || (e.q < end && first[e.q] >= begin)) {
-          w.f[e.q] -= o.f;
-          if constexpr (kTorque) w.t[e.q] -= e.aj * o.c;
-        } else {
-          w.ef[e.k] = o.f;
-          if constexpr (kTorque) w.ec[e.k] = o.c;
-        }
+        add_entry(w, whole || (e.q < end && first[e.q] >= begin), e, o, fi, ti, max_ov);
       }
       finish_row(m, s, begin, p, fi, ti, close);
     }
     max_overlap = max_ov;
   }
 
+  // a term beyond contact acts: every entry is visited
   static void every_entry(const Model& m, State& s, double dt, bool commit, int begin, int end,
                           double& max_overlap, void (*close)(const Model&, State&, int)) {
     PairList& L = s.near;
@@ -177,29 +187,14 @@ struct Rows<std::tuple<T...>, kRot> {
         e.q = L.j[k];
         e.k = k;
         e.ai = ai;
-        // the contact terms read the batch (ContactNormal sets a_j); the terms beyond
-        // contact need the geometry
-        if constexpr (kBeyondContact) {
-          e.aj = sv.a[e.q];
-          e.d = xi - sv.x[e.q] - Vec3(L.sx[k] * m.lx, L.sy[k] * m.ly, 0.0);
-          e.r2 = e.d.squaredNorm();
-          e.r = std::sqrt(e.r2);
-        }
+        // the terms beyond contact need the geometry (the contact terms read the batch)
+        e.aj = sv.a[e.q];
+        e.d = xi - sv.x[e.q] - Vec3(L.sx[k] * m.lx, L.sy[k] * m.ly, 0.0);
+        e.r2 = e.d.squaredNorm();
+        e.r = std::sqrt(e.r2);
         terms::PairOut o;
         (T::template add<kTorque>(c, e, o), ...);
-        // the partner's sum is complete in this block (else kept per entry for reduce_pairs)
-        const bool in_block = e.q < end && first[e.q] >= begin;
-        // overlap / diameter against the largest so far, divided only when it is larger
-        if (o.overlap > max_ov * o.overlap_d) max_ov = o.overlap / o.overlap_d;
-        fi += o.f;
-        if constexpr (kTorque) ti -= ai * o.c;
-        if (in_block) {
-          w.f[e.q] -= o.f;
-          if constexpr (kTorque) w.t[e.q] -= e.aj * o.c;
-        } else {
-          w.ef[k] = o.f;
-          if constexpr (kTorque) w.ec[k] = o.c;
-        }
+        add_entry(w, e.q < end && first[e.q] >= begin, e, o, fi, ti, max_ov);
       }
       finish_row(m, s, begin, p, fi, ti, close);
     }
