@@ -7,7 +7,7 @@ reversed on every other round, so that a drift in the machine's load hits all al
 cpu time = user + sys of the child process (os.wait4, microseconds: GNU time's 10 ms
 would quantise the ~0.25 s B = 0 run by 4 %). Per build it prints the per-round ratios
 0.1 T / B = 0 and their median, the median cpu seconds and us per particle-step, and the
-1-minute load average of every round (docs/performance.md "Field cost").
+1-minute load average of every round (docs/performance/field-cost.md).
 
 usage: bench/field_cost.py BUILD [BUILD...] [--rounds 7] [--steps 30000] [--b 0.1]
 """

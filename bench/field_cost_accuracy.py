@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """field_cost_accuracy.py: what the held far dipole part costs in accuracy, and saves in
-cpu time, on the paper's fig. 6 scene at 0.1 T (docs/performance.md "Field cost").
+cpu time, on the paper's fig. 6 scene at 0.1 T (docs/performance/field-cost.md).
 
 Runs scenes/paper-fig6-field-sweep/scene.json at 0.1 T to its stop condition (the liquid
 surface meets the cake) for several seeds, at the derived split distance with the far

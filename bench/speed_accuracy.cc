@@ -1,5 +1,5 @@
 // speed_accuracy: charts speed against accuracy for the integrators and time steps, on
-// the same runs (docs/performance.md). three kinds of case:
+// the same runs (docs/performance/speed-accuracy.md). three kinds of case:
 //   collision (no --scene): head-on Hertz collisions with damping (restitution e = 0.5);
 //       accuracy is the relative error of the rebound restitution against the requested e
 //       (exact for this contact model, docs/physics.md §4.3). one collision alone is noisy: the

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# make_drag_figures.sh: when drag, not contact, limits dt (docs/performance.md, "Drag or
-# contact: what limits dt"; docs/physics.md §5.4).
+# make_drag_figures.sh: when drag, not contact, limits dt (docs/performance/speed-accuracy.md,
+# "Drag or contact: what limits dt"; docs/physics.md §5.4).
 # 1. over the particle diameter (0.5-50 um, water, the quickstart's contact: paper eq. 10,
 #    lambda_0 = 0.01 d, e = 0.5; box, liquid column and the 150 particles scaled with d), from
 #    `magfilt-sim --explain` of both drag updates: the contact time pi/omega_0, tau_p, and the

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# make_performance_figures.sh: the speed-vs-accuracy charts of docs/performance.md.
+# make_performance_figures.sh: the speed-vs-accuracy charts of
+# docs/performance/speed-accuracy.md.
 # step 1 (slow: ~20-30 min on 2 shared cores) measures, step 2 plots; with
 # --plot-only the CSVs already in docs/figures/ are plotted again.
 # usage: docs/make_performance_figures.sh [BUILD_DIR] [--plot-only]

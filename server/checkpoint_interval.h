@@ -1,7 +1,7 @@
 // checkpoint_interval.h: when a running job's next periodic checkpoint is due. A
 // checkpoint stops the job's steps while the core writes its whole state into bytes and
 // the store takes them (about 6 us per particle on this machine: 226 B per particle,
-// docs/performance.md "Service overhead"), so a fixed interval would cost a large scene a
+// docs/performance/service.md "Checkpoints"), so a fixed interval would cost a large scene a
 // growing share of its run (1e6 particles: ~6 s every 60 s). The interval is therefore the
 // larger of the operator's --checkpoint-every and the last checkpoint's cost over
 // kMaxShare: checkpoints take at most that share of the worker's time, and a crash loses at

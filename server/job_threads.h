@@ -1,5 +1,5 @@
 // job_threads.h: the threads a job of the local executor runs on, the daemon's share of
-// the cores between its workers (docs/performance.md "Service overhead").
+// the cores between its workers (docs/performance/service.md, "Threads").
 #pragma once
 
 #include <string_view>

@@ -240,10 +240,10 @@ void compile_flow(const v1::Scene& sc, Model& m) {
 
 }  // namespace
 
-// docs/performance.md "Recommendation: dt_safety", docs/physics.md §5.3: per integrator the
-// largest charted dt_safety at the settling bed's chaos floor and within the quickstart's
-// tolerance, at least a factor 4 below the first failed run. Being stable is not being
-// accurate: Beeman's settled bed is 15x the floor at 0.2, velocity Verlet's at the floor.
+// docs/performance/speed-accuracy.md "Recommendation: dt_safety", docs/physics.md §5.3: per
+// integrator the largest charted dt_safety at the settling bed's chaos floor and within the
+// quickstart's tolerance, at least a factor 4 below the first failed run. Being stable is not
+// being accurate: Beeman's settled bed is 15x the floor at 0.2, velocity Verlet's at the floor.
 double default_dt_safety(IntegratorKind kind) {
   switch (kind) {
     case IntegratorKind::kVelocityVerlet:

@@ -25,8 +25,8 @@ std::vector<FieldError> check_scene_fields(const v1::Scene& scene);
 
 // the fraction of the stable dt an integrator runs at when numerics.dt_safety is 0: the
 // largest whose error stays at the chaos floor of the settling bed and within the
-// quickstart's tolerance, a factor 4 below the first failed run (docs/performance.md,
-// docs/physics.md §5.3).
+// quickstart's tolerance, a factor 4 below the first failed run
+// (docs/performance/speed-accuracy.md "Recommendation: dt_safety", docs/physics.md §5.3).
 double default_dt_safety(IntegratorKind kind);
 
 // throws CompileError for the physics checks (unstable dt, placement).

@@ -21,7 +21,7 @@ constexpr double kZeta3 = 1.2020569031595942;  // sum 1/n^3: energy of a chain e
 constexpr double kZeta4 = 1.0823232337111382;  // sum 1/n^4: force of a chain end
 
 // cost weights per list entry, relative to one near-list entry per step (measured on
-// scenes/paper-fig6-field-sweep at 0.1 T, docs/performance.md "Field cost"): a far
+// scenes/paper-fig6-field-sweep at 0.1 T, docs/performance/field-cost.md): a far
 // entry per pass (a full list whose pairs are evaluated once each, from the lower id:
 // every entry is read, half of them evaluated), and a far entry per list build (the
 // cell search over the stencil and the sort of the row)

@@ -35,7 +35,8 @@ int far_interval_at(const Model& m, double v_far, double rs);
 
 // relative cost per particle-step of a split rs, interval k and far-list skin e (near
 // half-list entries every step, far full-list entries every k steps); the search below
-// minimises it. the weights are the measured cost per entry (docs/performance.md).
+// minimises it. the weights are the measured cost per entry
+// (docs/performance/field-cost.md).
 double far_split_cost(const Model& m, double rs, int k, double e);
 
 // after dt: m.dipole_split, m.dipole_far_every, m.dipole_far_error, m.far_skin_extra and

@@ -1,6 +1,6 @@
 // dt_safety_default_test.cc: the fraction of the stable dt a run uses when numerics.dt_safety
 // is left at 0 is the integrator's own default (docs/physics.md §5.3, the charts of
-// docs/performance.md); the values are the ones the scene documentation states; an
+// docs/performance/speed-accuracy.md); the values are the ones the scene documentation states; an
 // explicit dt_safety wins over every default; --explain names the value and where it came
 // from.
 #include <gtest/gtest.h>
