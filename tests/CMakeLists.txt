@@ -19,6 +19,13 @@ add_test(NAME docs.scenes_md_undocumented_field
                  $<TARGET_FILE:protobuf::protoc> ${PROJECT_SOURCE_DIR}/proto
                  $<TARGET_FILE:magfilt-scene-docs>)
 
+# every relative link and #anchor in README.md and docs/**/*.md resolves (GitHub's anchor
+# rules), and the checker reports the broken links of a tree made to hold some.
+add_test(NAME docs.links COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/check_doc_links.py
+                                 ${PROJECT_SOURCE_DIR})
+add_test(NAME docs.links_checker_finds_broken
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/check_doc_links.py --self-test)
+
 # the style: the files tools/format_check.sh lists are as clang-format writes them.
 add_test(NAME style.format_check COMMAND bash ${PROJECT_SOURCE_DIR}/tools/format_check.sh)
 
