@@ -348,9 +348,9 @@ void restore_checkpoint(const Model& m, std::string_view b, State& s, RunProgres
   if (m.threads > 1) {
     w.ef.resize(s.near.j.size());
     w.ec.resize(s.near.j.size());
-    w.own_f.resize(n);
-    w.own_t.resize(n);
   }
+  w.own_f.assign(n, Vec3::Zero());
+  w.own_t.assign(n, Vec3::Zero());
   w.f.assign(n, Vec3::Zero());
   w.t.assign(n, Vec3::Zero());
   if (m.on.dipole) w.mom.resize(n);

@@ -98,10 +98,12 @@ void index_partners(PairList& L, int n, std::vector<int>& scratch, ThreadPool* p
   const bool shared = pool && pool->chunks_for(n) > 1;
   L.rev_offset.assign(n + 1, 0);
   L.first_row.assign(n, n);
+  L.row.resize(entries);
   for_particles(pool, n, [&](int begin, int end) {
     for (int p = begin; p < end; ++p)
       for (int k = L.offset[p]; k < L.offset[p + 1]; ++k) {
         const int q = L.j[k];
+        L.row[k] = p;
         bump(L.rev_offset[q + 1], shared);
         lower_to(L.first_row[q], p, shared);
       }
@@ -297,9 +299,9 @@ void build_near_list(const Model& m, State& s, ThreadPool* pool, bool resort) {
   if (m.threads > 1 || !w.ef.empty()) {
     w.ef.resize(entries);
     w.ec.resize(entries);
-    w.own_f.resize(n);
-    w.own_t.resize(n);
   }
+  if (static_cast<int>(w.own_f.size()) != n) w.own_f.assign(n, Vec3::Zero());
+  if (static_cast<int>(w.own_t.size()) != n) w.own_t.assign(n, Vec3::Zero());
   if (static_cast<int>(w.f.size()) != n) w.f.assign(n, Vec3::Zero());
   if (static_cast<int>(w.t.size()) != n) w.t.assign(n, Vec3::Zero());
 

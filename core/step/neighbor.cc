@@ -232,6 +232,7 @@ void reserve_lists(const Model& m, State& s) {
   const size_t near = n * (packed_entries(m, m.near_gap) / 2 + 1);
   const size_t far = m.on.dipole ? n * packed_entries(m, m.far_gap + m.far_skin_extra) : 0;
   reserve_list(s.near, near, m.on.tangential);
+  s.near.row.reserve(near);
   reserve_list(s.far, far, false);
   s.near.offset.reserve(n + 1);
   s.far.offset.reserve(n + 1);
@@ -256,12 +257,12 @@ void reserve_lists(const Model& m, State& s) {
     w.mom.reserve(n);
     s.f_far.assign(n, Vec3::Zero());
   }
+  w.own_f.assign(n, Vec3::Zero());
+  w.own_t.assign(n, Vec3::Zero());
   // per-entry results: the threaded loop only
   if (m.threads > 1) {
     w.ef.reserve(near);
     w.ec.reserve(near);
-    w.own_f.reserve(n);
-    w.own_t.reserve(n);
   }
   // cells: the grid spans at most the liquid height (plus the walls' overlap) in z
   double rmax = 0;

@@ -73,24 +73,27 @@ struct Rows<std::tuple<T...>, kRot> {
       every_entry(m, s, dt, commit, begin, end, max_overlap, close);
   }
 
-  // p's sum complete (every entry reaching it added): onto the particle, then close
+  // p's sum complete (every entry reaching it added): onto the particle, then close. the
+  // row's own sum fi, ti (every_entry), or held in own_f, own_t (contacts_only: fi, ti zero)
   [[gnu::always_inline]] static void finish_row(const Model& m, State& s, int begin, int p,
                                                 const Vec3& fi, const Vec3& ti,
                                                 void (*close)(const Model&, State&, int)) {
     PairScratch& w = s.pair;
     if (s.near.first_row[p] < begin) {  // reached from the block before: reduce_pairs
-      w.own_f[p] = fi;
-      if constexpr (kTorque) w.own_t[p] = ti;
+      w.own_f[p] += fi;
+      if constexpr (kTorque) w.own_t[p] += ti;
       return;
     }
     const int i = s.slot_id[p];
-    const Vec3 fp = w.f[p] + fi;
+    const Vec3 fp = w.f[p] + (w.own_f[p] + fi);
     s.f[i] += fp;
     w.f[p].setZero();
+    w.own_f[p].setZero();
     if constexpr (kTorque) {
-      const Vec3 tp = w.t[p] + ti;
+      const Vec3 tp = w.t[p] + (w.own_t[p] + ti);
       s.torque[i] += tp;
       w.t[p].setZero();
+      w.own_t[p].setZero();
     }
     if (close) close(m, s, i);
   }
@@ -114,7 +117,10 @@ struct Rows<std::tuple<T...>, kRot> {
   }
 
   // only contact terms act: an open entry adds nothing (a sum less +0 is itself), so the
-  // rows walk the batch's contacts, not the entries
+  // rows walk the batch's contacts, not the entries. a run of entries at a time: its
+  // contacts add to their rows' sums (own_f, own_t), then the rows it completes are
+  // finished: no branch depends on where a row ends, which a moving bed cannot predict
+  // (the scan's touching test is the one left)
   static void contacts_only(const Model& m, State& s, double dt, bool commit, int begin, int end,
                             double& max_overlap, void (*close)(const Model&, State&, int)) {
     PairList& L = s.near;
@@ -122,43 +128,41 @@ struct Rows<std::tuple<T...>, kRot> {
     const int* first = L.first_row.data();
     terms::ContactBatch contacts;
     const int k_last = L.offset[end];
-    contacts.k_end = L.offset[begin];
     const SlotView sv = slot_view(s);
     const terms::PairCtx c{m, sv, L.hist.data(), dt, commit, &contacts};
     // one block of every row completes every sum; else the entries whose partner's sum
     // another block completes are kept per entry (reduce_pairs), zero when open
     const bool whole = begin == 0 && end == static_cast<int>(L.offset.size()) - 1;
+    const Vec3 zero = Vec3::Zero();
     double max_ov = max_overlap;
-    for (int p = begin; p < end; ++p) {
-      const double ai = sv.a[p];
-      const int k1 = L.offset[p + 1];
+    int p_done = begin;  // rows before p_done are finished
+    for (int k0 = L.offset[begin]; k0 < k_last;) {
+      contacts.fill<kTorque, kFriction>(m, sv, L, k0, k_last, dt, commit);
+      const int k1 = contacts.k_end;
       if (!whole)
-        for (int k = L.offset[p]; k < k1; ++k) {
+        for (int k = k0; k < k1; ++k) {
           const int q = L.j[k];
           if (!(q < end && first[q] >= begin)) {
             w.ef[k].setZero();
             if constexpr (kTorque) w.ec[k].setZero();
           }
         }
-      Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
-      for (;;) {
-        if (contacts.cursor == contacts.count) {  // batch used: scan on, unless p is done
-          if (contacts.k_end >= k1) break;
-          contacts.fill<kTorque, kFriction>(m, sv, L, p, contacts.k_end, k_last, dt, commit);
-          continue;
-        }
+      for (int n = 0; n < contacts.count; ++n) {
         terms::Pair e;
-        e.k = contacts.k[contacts.cursor];
-        if (e.k >= k1) break;  // a later row's
-        e.p = p;
-        e.q = contacts.q[contacts.cursor];
-        e.ai = ai;
+        e.k = contacts.k[n];
+        e.p = contacts.p[n];
+        e.q = contacts.q[n];
+        e.ai = sv.a[e.p];
         terms::PairOut o;
         (T::template add<kTorque>(c, e, o), ...);
-        add_entry(w, whole || (e.q < end && first[e.q] >= begin), e, o, fi, ti, max_ov);
+        add_entry(w, whole || (e.q < end && first[e.q] >= begin), e, o, w.own_f[e.p], w.own_t[e.p],
+                  max_ov);
       }
-      finish_row(m, s, begin, p, fi, ti, close);
+      k0 = k1;
+      while (p_done < end && L.offset[p_done + 1] <= k0)
+        finish_row(m, s, begin, p_done++, zero, zero, close);
     }
+    while (p_done < end) finish_row(m, s, begin, p_done++, zero, zero, close);
     max_overlap = max_ov;
   }
 
@@ -180,8 +184,7 @@ struct Rows<std::tuple<T...>, kRot> {
       const double ai = sv.a[p];
       Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
       for (int k = L.offset[p]; k < L.offset[p + 1]; ++k) {
-        if (k == contacts.k_end)
-          contacts.fill<kTorque, kFriction>(m, sv, L, p, k, k_last, dt, commit);
+        if (k == contacts.k_end) contacts.fill<kTorque, kFriction>(m, sv, L, k, k_last, dt, commit);
         terms::Pair e;
         e.p = p;
         e.q = L.j[k];
@@ -238,7 +241,11 @@ void reduce_pairs(const Model& m, State& s, int begin, int end,
     }
     const int i = s.slot_id[q];
     s.f[i] += f + w.own_f[q];
-    if (torque) s.torque[i] += t + w.own_t[q];
+    w.own_f[q].setZero();
+    if (torque) {
+      s.torque[i] += t + w.own_t[q];
+      w.own_t[q].setZero();
+    }
     if (close) close(m, s, i);
   }
 }

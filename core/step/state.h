@@ -33,6 +33,7 @@ struct PairList {
   std::vector<Vec3> hist;
   std::vector<int> rev_offset, rev_k;  // near list: entries by partner (rows + 1, size())
   std::vector<int> first_row;          // near list: lowest row reaching each slot (rows)
+  std::vector<int> row;                // near list: the row of each entry (size())
   double cutoff = 0;                   // list radius = interaction cut-off + skin [m]
   int builds = 0;
   void clear_entries() {
@@ -64,8 +65,10 @@ struct PairScratch {
   std::vector<Vec3> x, v, w, mom;
   std::vector<double> a, mass;  // radius and mass by slot (set at list builds)
   std::vector<Vec3> f, t;       // pair force and torque per slot, zero outside a pass
-  // threaded loop: the rows' own sums and the per-entry results (force on the row
-  // particle, n x F_t) of the slots an earlier block reaches (only those are written)
+  // the rows' own sums (force, torque per slot, zero outside a pass; kept for
+  // reduce_pairs where an earlier block reaches the slot), and on threads the per-entry
+  // results (force on the row particle, n x F_t) of the slots an earlier block reaches
+  // (only those are written)
   std::vector<Vec3> own_f, own_t;
   std::vector<Vec3> ef, ec;
 };

@@ -31,6 +31,7 @@ struct ContactBatch {
   int k_end = 0;                   // entries before k_end are scanned
   // collected per contact
   alignas(64) int k[kCap];  // list entry
+  alignas(64) int p[kCap];  // its row's slot
   alignas(64) int q[kCap];  // its partner's slot
   alignas(64) double dx[kCap], dy[kCap], dz[kCap], r2[kCap];
   alignas(64) double ai[kCap], aj[kCap], mi[kCap], mj[kCap];
@@ -47,16 +48,17 @@ struct ContactBatch {
   // the next contact, if list entry e is one
   bool at(int e) const { return cursor < count && k[cursor] == e; }
 
-  // scans the entries from k_first (of row `row`) on, up to k_last or kCap contacts, and
-  // evaluates them (docs/physics.md §4). an open entry's spring is dropped here (commit).
+  // scans the entries from k_first on, up to k_last or kCap contacts (k_end: the first
+  // entry not scanned), and evaluates their contacts (docs/physics.md §4). an open entry's
+  // spring is dropped here (commit). an entry's row is the list's (PairList::row): the
+  // scan does not look for where a row ends.
   template <bool kRot, bool kTangential>
-  void fill(const Model& m, const SlotView& sv, PairList& L, int row, int k_first, int k_last,
-            double dt, bool commit) {
-    count = 0, cursor = 0;
+  void fill(const Model& m, const SlotView& sv, PairList& L, int k_first, int k_last, double dt,
+            bool commit) {
+    int c = 0;
     int e = k_first;
-    for (; e < k_last && count < kCap; ++e) {
-      while (e >= L.offset[row + 1]) ++row;
-      const int qe = L.j[e];
+    for (; e < k_last && c < kCap; ++e) {
+      const int row = L.row[e], qe = L.j[e];
       const Vec3& xi = sv.x[row];
       const Vec3& xj = sv.x[qe];
       const double ex = xi.x() - xj.x() - L.sx[e] * m.lx;
@@ -73,8 +75,8 @@ struct ContactBatch {
         }
         continue;
       }
-      const int c = count++;
       k[c] = e;
+      p[c] = row;
       q[c] = qe;
       dx[c] = ex, dy[c] = ey, dz[c] = ez, r2[c] = e2;
       ai[c] = a_i, aj[c] = a_j, mi[c] = sv.mass[row], mj[c] = sv.mass[qe];
@@ -90,8 +92,9 @@ struct ContactBatch {
         const Vec3& h = L.hist[e];
         xix[c] = h.x(), xiy[c] = h.y(), xiz[c] = h.z();
       }
+      ++c;
     }
-    k_end = e;
+    count = c, cursor = 0, k_end = e;
     if (m.contact.hertz_material)
       evaluate<kRot, kTangential, true>(m.contact, dt);
     else

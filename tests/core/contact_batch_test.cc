@@ -93,6 +93,8 @@ Scene make_scene(int per_row, unsigned seed) {
     }
     s.list.offset.push_back(static_cast<int>(s.list.j.size()));
   }
+  for (int row = 0; row < 2; ++row)
+    for (int e = s.list.offset[row]; e < s.list.offset[row + 1]; ++e) s.list.row.push_back(row);
   return s;
 }
 
@@ -143,7 +145,7 @@ TEST(ContactBatch, SameForcesAsTheLawContactByContact) {
     for (int row = 0; row < 2; ++row)
       for (int e = s.list.offset[row]; e < s.list.offset[row + 1]; ++e) {
         if (e == b.k_end) {
-          b.fill<true, true>(s.m, sv, s.list, row, e, k_last, dt, true);
+          b.fill<true, true>(s.m, sv, s.list, e, k_last, dt, true);
           ++fills;
         }
         // the reference reads the springs as they were before the step
