@@ -130,10 +130,7 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
   // order's, or after the rows in a pass of its own (by id, that order is scattered)
   auto* const close_in_rows = s.slots_are_storage ? close : nullptr;
   auto close_after = [&] {
-    if (close && !close_in_rows)
-      for_particles(pool, n, [&](int b, int e) {
-        for (int i = b; i < e; ++i) close(m, s, i);
-      });
+    if (close && !close_in_rows) for_particles(pool, n, [&](int b, int e) { close(m, s, b, e); });
   };
   if (open && !open_in_pass) for_particles(pool, n, [&](int b, int e) { open(m, s, b, e); });
   if (far_due) {

@@ -13,12 +13,13 @@ class ThreadPool;
 // the per-particle work of an integrator run inside the force stage's own passes, so the
 // state streams through memory fewer times (integrate_verlet.h): open(m, s, begin, end)
 // advances storage indices [begin, end) before their forces are evaluated (it may move
-// them: it runs before anything reads another particle's position); close(m, s, i) is
-// called once per particle as soon as its force and torque are complete. both must touch
-// only the particles they are given.
+// them: it runs before anything reads another particle's position); close(m, s, begin, end)
+// is called once for every particle, on runs of storage indices whose forces and torques
+// are complete. both must touch only the particles they are given.
+using RangeFn = void (*)(const Model&, State&, int, int);
 struct StepEnds {
-  void (*open)(const Model&, State&, int, int) = nullptr;
-  void (*close)(const Model&, State&, int) = nullptr;
+  RangeFn open = nullptr;
+  RangeFn close = nullptr;
 };
 
 // computes s.f (and s.torque with rotation) at the current s.x, s.v, s.omega, on the

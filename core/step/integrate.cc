@@ -60,9 +60,7 @@ template <class Eval>
 void velocity_verlet(const Model& m, State& s, ThreadPool* pool, Eval&& eval) {
   for_particles(pool, m.n, [&](int begin, int end) { verlet_open(m, s, begin, end); });
   eval();
-  for_particles(pool, m.n, [&](int begin, int end) {
-    for (int i = begin; i < end; ++i) verlet_close(m, s, i);
-  });
+  for_particles(pool, m.n, [&](int begin, int end) { verlet_close(m, s, begin, end); });
 }
 
 // the same step with both halves inside the force stage's passes (force_stage.h StepEnds)

@@ -23,18 +23,21 @@ inline void verlet_open(const Model& m, State& s, int begin, int end) {
     for (int i = begin; i < end; ++i) s.omega[i] += h * s.props.inv_inertia[i] * s.torque[i];
 }
 
-inline void verlet_close(const Model& m, State& s, int i) {
+inline void verlet_close(const Model& m, State& s, int begin, int end) {
   const double h = 0.5 * m.dt;
   if (m.on.drag) {
-    // v+ = v_h + (h/m)(F_other + c (u - v+)), with F_other + c u = f + c v_h
-    const double c = s.props.drag_coef[i], g = h * s.props.inv_mass[i] * c;
-    const Vec3 vh = s.v[i];
-    s.v[i] = (vh + h * s.props.inv_mass[i] * (s.f[i] + c * vh)) / (1 + g);
-    s.f[i] -= c * (s.v[i] - vh);  // the drag at the new velocity
+    for (int i = begin; i < end; ++i) {
+      // v+ = v_h + (h/m)(F_other + c (u - v+)), with F_other + c u = f + c v_h
+      const double c = s.props.drag_coef[i], g = h * s.props.inv_mass[i] * c;
+      const Vec3 vh = s.v[i];
+      s.v[i] = (vh + h * s.props.inv_mass[i] * (s.f[i] + c * vh)) / (1 + g);
+      s.f[i] -= c * (s.v[i] - vh);  // the drag at the new velocity
+    }
   } else {
-    s.v[i] += h * s.props.inv_mass[i] * s.f[i];
+    for (int i = begin; i < end; ++i) s.v[i] += h * s.props.inv_mass[i] * s.f[i];
   }
-  if (m.on.rotation) s.omega[i] += h * s.props.inv_inertia[i] * s.torque[i];
+  if (m.on.rotation)
+    for (int i = begin; i < end; ++i) s.omega[i] += h * s.props.inv_inertia[i] * s.torque[i];
 }
 
 }  // namespace magfilt

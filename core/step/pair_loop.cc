@@ -66,23 +66,23 @@ struct Rows<std::tuple<T...>, kRot> {
   static constexpr bool kTorque = kRot != 0 && kFriction;
 
   static void run(const Model& m, State& s, double dt, bool commit, int begin, int end,
-                  double& max_overlap, void (*close)(const Model&, State&, int)) {
+                  double& max_overlap, RangeFn close) {
     if constexpr (!kBeyondContact)
       contacts_only(m, s, dt, commit, begin, end, max_overlap, close);
     else
       every_entry(m, s, dt, commit, begin, end, max_overlap, close);
   }
 
-  // p's sum complete (every entry reaching it added): onto the particle, then close. the
-  // row's own sum fi, ti (every_entry), or held in own_f, own_t (contacts_only: fi, ti zero)
-  [[gnu::always_inline]] static void finish_row(const Model& m, State& s, int begin, int p,
-                                                const Vec3& fi, const Vec3& ti,
-                                                void (*close)(const Model&, State&, int)) {
+  // p's sum complete (every entry reaching it added): onto the particle. the row's own sum
+  // fi, ti (every_entry), or held in own_f, own_t (contacts_only: fi, ti zero). false when
+  // an earlier block reaches p: reduce_pairs completes it
+  [[gnu::always_inline]] static bool finish_row(State& s, int begin, int p, const Vec3& fi,
+                                                const Vec3& ti) {
     PairScratch& w = s.pair;
-    if (s.near.first_row[p] < begin) {  // reached from the block before: reduce_pairs
+    if (s.near.first_row[p] < begin) {
       w.own_f[p] += fi;
       if constexpr (kTorque) w.own_t[p] += ti;
-      return;
+      return false;
     }
     const int i = s.slot_id[p];
     const Vec3 fp = w.f[p] + (w.own_f[p] + fi);
@@ -95,8 +95,28 @@ struct Rows<std::tuple<T...>, kRot> {
       w.t[p].setZero();
       w.own_t[p].setZero();
     }
-    if (close) close(m, s, i);
+    return true;
   }
+
+  static constexpr int kCloseRun = 32;  // rows of every_entry closed together
+
+  // the particles finished in a run of rows closed together (slot == storage index where
+  // close is given), those reduce_pairs completes left out
+  struct Closing {
+    const Model& m;
+    State& s;
+    RangeFn close;
+    int run = 0;  // first finished slot not closed yet
+    void finished(int p, bool here) {
+      if (here) return;
+      flush(p);
+      run = p + 1;
+    }
+    void flush(int p_end) {
+      if (close && run < p_end) close(m, s, run, p_end);
+      run = p_end;
+    }
+  };
 
   // one entry's result into the row's sums and the partner's: at once when the partner's
   // sum completes in this block, else kept per entry for reduce_pairs
@@ -122,7 +142,7 @@ struct Rows<std::tuple<T...>, kRot> {
   // finished: no branch depends on where a row ends, which a moving bed cannot predict
   // (the scan's touching test is the one left)
   static void contacts_only(const Model& m, State& s, double dt, bool commit, int begin, int end,
-                            double& max_overlap, void (*close)(const Model&, State&, int)) {
+                            double& max_overlap, RangeFn close) {
     PairList& L = s.near;
     PairScratch& w = s.pair;
     const int* first = L.first_row.data();
@@ -136,6 +156,7 @@ struct Rows<std::tuple<T...>, kRot> {
     const Vec3 zero = Vec3::Zero();
     double max_ov = max_overlap;
     int p_done = begin;  // rows before p_done are finished
+    Closing closing{m, s, close, begin};
     for (int k0 = L.offset[begin]; k0 < k_last;) {
       contacts.fill<kTorque, kFriction>(m, sv, L, k0, k_last, dt, commit);
       const int k1 = contacts.k_end;
@@ -159,16 +180,19 @@ struct Rows<std::tuple<T...>, kRot> {
                   max_ov);
       }
       k0 = k1;
-      while (p_done < end && L.offset[p_done + 1] <= k0)
-        finish_row(m, s, begin, p_done++, zero, zero, close);
+      for (; p_done < end && L.offset[p_done + 1] <= k0; ++p_done)
+        closing.finished(p_done, finish_row(s, begin, p_done, zero, zero));
+      closing.flush(p_done);
     }
-    while (p_done < end) finish_row(m, s, begin, p_done++, zero, zero, close);
+    for (; p_done < end; ++p_done)
+      closing.finished(p_done, finish_row(s, begin, p_done, zero, zero));
+    closing.flush(end);
     max_overlap = max_ov;
   }
 
   // a term beyond contact acts: every entry is visited
   static void every_entry(const Model& m, State& s, double dt, bool commit, int begin, int end,
-                          double& max_overlap, void (*close)(const Model&, State&, int)) {
+                          double& max_overlap, RangeFn close) {
     PairList& L = s.near;
     PairScratch& w = s.pair;
     const int* first = L.first_row.data();
@@ -179,6 +203,7 @@ struct Rows<std::tuple<T...>, kRot> {
     const SlotView sv = slot_view(s);
     const terms::PairCtx c{m, sv, L.hist.data(), dt, commit, &contacts};
     double max_ov = max_overlap;
+    Closing closing{m, s, close, begin};
     for (int p = begin; p < end; ++p) {
       const Vec3 xi = sv.x[p];
       const double ai = sv.a[p];
@@ -199,14 +224,15 @@ struct Rows<std::tuple<T...>, kRot> {
         (T::template add<kTorque>(c, e, o), ...);
         add_entry(w, e.q < end && first[e.q] >= begin, e, o, fi, ti, max_ov);
       }
-      finish_row(m, s, begin, p, fi, ti, close);
+      closing.finished(p, finish_row(s, begin, p, fi, ti));
+      if (p + 1 - closing.run >= kCloseRun) closing.flush(p + 1);  // while in the cache
     }
+    closing.flush(end);
     max_overlap = max_ov;
   }
 };
 
-using RowsFn = void (*)(const Model&, State&, double, bool, int, int, double&,
-                        void (*)(const Model&, State&, int));
+using RowsFn = void (*)(const Model&, State&, double, bool, int, int, double&, RangeFn);
 
 struct RowsTable {
   template <class Subset, int kExtra>
@@ -218,15 +244,14 @@ struct RowsTable {
 }  // namespace
 
 void pair_rows(const Model& m, State& s, double dt, bool commit, int begin, int end,
-               double& max_overlap, void (*close)(const Model&, State&, int)) {
+               double& max_overlap, RangeFn close) {
   const unsigned mask = terms::active_mask<terms::PairTerms>(m);
   const unsigned rot = m.on.rotation ? 1 : 0;
   terms::Dispatch<terms::PairTerms, 1, RowsTable>::pick(mask, rot)(m, s, dt, commit, begin, end,
                                                                    max_overlap, close);
 }
 
-void reduce_pairs(const Model& m, State& s, int begin, int end,
-                  void (*close)(const Model&, State&, int)) {
+void reduce_pairs(const Model& m, State& s, int begin, int end, RangeFn close) {
   const PairList& L = s.near;
   PairScratch& w = s.pair;
   const bool torque = m.on.rotation && m.on.tangential;
@@ -246,7 +271,7 @@ void reduce_pairs(const Model& m, State& s, int begin, int end,
       s.torque[i] += t + w.own_t[q];
       w.own_t[q].setZero();
     }
-    if (close) close(m, s, i);
+    if (close) close(m, s, i, i + 1);
   }
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "core/model/model.h"
+#include "core/step/force_stage.h"
 #include "core/step/state.h"
 
 namespace magfilt {
@@ -23,15 +24,15 @@ SlotView slot_view(const State& s);
 // s.pair.f, t at once when the partner q is in the block and no row before the block
 // reaches it (s.near.first_row[q] >= begin); else it is kept per entry (s.pair.ef, ec)
 // for reduce_pairs(), with the row's own sum (own_f, own_t). a slot whose sum the block
-// completes is added to s.f, s.torque of its particle, and close (when given) finishes it.
+// completes is added to s.f, s.torque of its particle, and close (when given: the state
+// stored in the slots' order, slot == storage index) finishes it, on runs of slots.
 // one block [0, n) keeps nothing. raises max_overlap.
 void pair_rows(const Model& m, State& s, double dt, bool commit, int begin, int end,
-               double& max_overlap, void (*close)(const Model&, State&, int) = nullptr);
+               double& max_overlap, RangeFn close = nullptr);
 
 // the slots of block [begin, end) that a row before the block reaches: their sums from the
 // kept per-entry results, in the order one block adds them (bit-identical), added to s.f
 // and s.torque; then close. after the pair_rows of every block.
-void reduce_pairs(const Model& m, State& s, int begin, int end,
-                  void (*close)(const Model&, State&, int) = nullptr);
+void reduce_pairs(const Model& m, State& s, int begin, int end, RangeFn close = nullptr);
 
 }  // namespace magfilt
