@@ -21,7 +21,9 @@ echo "# reproduce: bench/scaling.sh $build ${sizes[*]}"
 echo "| N | steps K | compile + placement cpu s | set-up s (1 step, cpu) | cpu s (K + 1 steps), spatial / by id | us per particle-step, spatial / by id | peak RSS MB | bytes per particle | load (1 min) |"
 echo "|---|---|---|---|---|---|---|---|---|"
 for n in "${sizes[@]}"; do
-  k=$(( 20000000 / n )); (( k >= 200 )) || k=200
+  # at least 1000 steps: at 1e6 the 1-step set-up (~20 s) scatters by seconds, which 200
+  # steps' difference (~3 s) cannot resolve
+  k=$(( 20000000 / n )); (( k >= 1000 )) || k=1000
   side=$(python3 -c "print(20 * 1e-5 * ($n / 2000) ** 0.5)")
   python3 - "$here/settle.json" "$work/n$n.json" "$n" "$side" <<'PY'
 import json, sys

@@ -22,7 +22,10 @@ struct Grid {
     iy = std::clamp(static_cast<int>(p.y() / cy), 0, ny - 1);
     iz = std::clamp(static_cast<int>((p.z() - z0) / cz), 0, nz - 1);
   }
-  int index(int ix, int iy, int iz) const { return (iz * ny + iy) * nx + ix; }
+  // z fastest, then x, then y: the slots a row's partners sit in (cell order, state.h) lie
+  // within two columns of cells along y (~2 nx nz cells), not two layers of the whole box
+  // (~2 nx ny): the rows' working set stays in the cache at 1e5-1e6 particles
+  int index(int ix, int iy, int iz) const { return (iy * nx + ix) * nz + iz; }
 
   // calls fn(cell, shx, shy) for every cell of the stencil around cell (ix, iy, iz), with
   // the periodic image shift (in box lengths) that maps the wrapped cell back next to it
