@@ -11,23 +11,24 @@ namespace magfilt {
 // computed by chunks of ids and summed here in the same order (the same bits for any
 // thread count)
 double kinetic_energy(const Model& m, State& s, ThreadPool* pool) {
-  auto translation = [&](int id) { return 0.5 * m.mass[id] * s.v[s.index_of[id]].squaredNorm(); };
-  auto rotation = [&](int id) {
-    return 0.5 / m.inv_inertia[id] * s.omega[s.index_of[id]].squaredNorm();
-  };
+  // the terms of the particle at storage index i
+  auto translation = [&](int i) { return 0.5 * m.mass[s.id[i]] * s.v[i].squaredNorm(); };
+  auto rotation = [&](int i) { return 0.5 / m.inv_inertia[s.id[i]] * s.omega[i].squaredNorm(); };
   double e = 0;
   if (!pool || pool->chunks_for(m.n) <= 1) {
-    for (int id = 0; id < m.n; ++id) e += translation(id);
+    for (int id = 0; id < m.n; ++id) e += translation(s.index_of[id]);
     if (m.on.rotation)
-      for (int id = 0; id < m.n; ++id) e += rotation(id);
+      for (int id = 0; id < m.n; ++id) e += rotation(s.index_of[id]);
     return e;
   }
+  // the terms by storage index (each thread reads the particles of its own share, in
+  // memory order), written to their id's place
   std::vector<double>& t = s.energy_terms;
   t.resize(static_cast<size_t>(m.on.rotation ? 2 : 1) * m.n);
   for_particles(pool, m.n, [&](int begin, int end) {
-    for (int id = begin; id < end; ++id) t[id] = translation(id);
+    for (int i = begin; i < end; ++i) t[s.id[i]] = translation(i);
     if (m.on.rotation)
-      for (int id = begin; id < end; ++id) t[m.n + id] = rotation(id);
+      for (int i = begin; i < end; ++i) t[m.n + s.id[i]] = rotation(i);
   });
   for (const double x : t) e += x;
   return e;
