@@ -8,17 +8,17 @@
 namespace magfilt {
 
 // summed by particle id (the same bits in any storage order). on the pool the terms are
-// computed by chunks of ids and summed here in the same order (the same bits for any
-// thread count)
+// computed by chunks of storage indices, written to their id's place and summed here in
+// id order (the same bits for any thread count)
 double kinetic_energy(const Model& m, State& s, ThreadPool* pool) {
-  // the terms of the particle at storage index i
-  auto translation = [&](int i) { return 0.5 * m.mass[s.id[i]] * s.v[i].squaredNorm(); };
-  auto rotation = [&](int i) { return 0.5 / m.inv_inertia[s.id[i]] * s.omega[i].squaredNorm(); };
+  // the terms of particle id, stored at index i
+  auto translation = [&](int id, int i) { return 0.5 * m.mass[id] * s.v[i].squaredNorm(); };
+  auto rotation = [&](int id, int i) { return 0.5 / m.inv_inertia[id] * s.omega[i].squaredNorm(); };
   double e = 0;
   if (!pool || pool->chunks_for(m.n) <= 1) {
-    for (int id = 0; id < m.n; ++id) e += translation(s.index_of[id]);
+    for (int id = 0; id < m.n; ++id) e += translation(id, s.index_of[id]);
     if (m.on.rotation)
-      for (int id = 0; id < m.n; ++id) e += rotation(s.index_of[id]);
+      for (int id = 0; id < m.n; ++id) e += rotation(id, s.index_of[id]);
     return e;
   }
   // the terms by storage index (each thread reads the particles of its own share, in
@@ -26,9 +26,9 @@ double kinetic_energy(const Model& m, State& s, ThreadPool* pool) {
   std::vector<double>& t = s.energy_terms;
   t.resize(static_cast<size_t>(m.on.rotation ? 2 : 1) * m.n);
   for_particles(pool, m.n, [&](int begin, int end) {
-    for (int i = begin; i < end; ++i) t[s.id[i]] = translation(i);
+    for (int i = begin; i < end; ++i) t[s.id[i]] = translation(s.id[i], i);
     if (m.on.rotation)
-      for (int i = begin; i < end; ++i) t[m.n + s.id[i]] = rotation(i);
+      for (int i = begin; i < end; ++i) t[m.n + s.id[i]] = rotation(s.id[i], i);
   });
   for (const double x : t) e += x;
   return e;
