@@ -2,12 +2,17 @@
 # scaling.sh: time per particle-step and peak memory from 1e3 to 1e6 particles, one
 # thread, the contact physics of bench/settle.json placed by magfilt itself (random
 # sequential addition at solids fraction 0.15, the box growing sideways with N, so every
-# N is the same suspension). each N runs three times: --explain (compile with the
-# placement), 1 step (set-up: placement, lists, output files) and
-# K + 1 steps; the difference over N K is the cost of a particle-step in the first K steps
-# (the falling suspension: the same physical state at every N), with the state stored in
-# cell order and by id (identical results, checked). peak RSS (spatial) from GNU time.
+# N is the same suspension). every N runs the same K steps (the same physical interval,
+# K dt = 0.2 ms: the same state at every N; a longer run at small N would let that bed
+# reach the floor and measure a denser state). each N runs --explain (compile with the
+# placement), then R rounds of 1 step (set-up: placement, lists, output files) and K + 1
+# steps, alternating, R large enough for 2e7 particle-steps; the difference of their cpu
+# times (the child's user + sys, to the microsecond) over R N K is the cost of a
+# particle-step. the state stored in cell order and by id (identical results, checked).
+# the mean coordination number of the end state (contacts per particle) is printed
+# beside, to show the sizes measured the same state. peak RSS (spatial) of the K-step run.
 # usage: bench/scaling.sh [BUILD_DIR] [N...]      (default: build 1000 10000 100000 1000000)
+#        K=STEPS bench/scaling.sh ...              (default K=1000)
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-build}
@@ -17,42 +22,92 @@ sizes=("$@")
 sim=$(cd "$build" && pwd)/bin/magfilt-sim
 work=$(mktemp -d /tmp/magfilt-scaling.XXXXXX)
 echo "# magfilt $(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo '?'); work dir $work"
-echo "# reproduce: bench/scaling.sh $build ${sizes[*]}"
-echo "| N | steps K | compile + placement cpu s | set-up s (1 step, cpu) | cpu s (K + 1 steps), spatial / by id | us per particle-step, spatial / by id | peak RSS MB | bytes per particle | load (1 min) |"
-echo "|---|---|---|---|---|---|---|---|---|"
-for n in "${sizes[@]}"; do
-  # at least 1000 steps: at 1e6 the 1-step set-up (~20 s) scatters by seconds, which 200
-  # steps' difference (~3 s) cannot resolve
-  k=$(( 20000000 / n )); (( k >= 1000 )) || k=1000
-  side=$(python3 -c "print(20 * 1e-5 * ($n / 2000) ** 0.5)")
-  python3 - "$here/settle.json" "$work/n$n.json" "$n" "$side" <<'PY'
-import json, sys
-s = json.load(open(sys.argv[1])); s.pop("bench")
-n, side = int(sys.argv[3]), float(sys.argv[4])
-s["name"] = "scaling: %d spheres" % n
-s["domain"] = {"lx_m": side, "ly_m": side}
-s["particles"].update({"count": n, "solids_volume_fraction": 0.15, "seed": 1})
-s["numerics"].update({"dt_s": 2e-7, "sample_interval_s": 1.0})
-s["stop"] = {"end_time_s": 1.0}
-json.dump(s, open(sys.argv[2], "w"))
+echo "# reproduce: K=${K:-1000} bench/scaling.sh $build ${sizes[*]}"
+exec python3 - "$here/settle.json" "$sim" "$work" "${K:-1000}" "${sizes[@]}" <<'PY'
+import json, math, os, subprocess, sys
+
+settle, sim, work, k = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
+sizes = [int(a) for a in sys.argv[5:]]
+
+
+def run(args, out):
+    """cpu seconds (user + sys) and peak RSS [kB] of one magfilt-sim run"""
+    p = subprocess.Popen([sim] + args + ["--out", out], stdout=subprocess.DEVNULL,
+                         stderr=subprocess.PIPE)
+    _, status, ru = os.wait4(p.pid, 0)
+    err = p.stderr.read().decode()
+    p.stderr.close()
+    if status != 0:
+        sys.exit("magfilt-sim failed: %s\n%s" % (" ".join(args), err))
+    return ru.ru_utime + ru.ru_stime, ru.ru_maxrss
+
+
+def coordination(path, lx, ly):
+    """contacts per particle in particles.csv (periodic in x and y), on a cell grid"""
+    import csv
+    rows = list(csv.DictReader(open(path)))
+    pts = [(float(r["x_m"]), float(r["y_m"]), float(r["z_m"]), float(r["diameter_m"])) for r in rows]
+    h = max(p[3] for p in pts)
+    nx, ny = max(1, int(lx / h)), max(1, int(ly / h))
+    cells = {}
+    for i, (x, y, z, d) in enumerate(pts):
+        cells.setdefault((int(x % lx / lx * nx) % nx, int(y % ly / ly * ny) % ny, int(z // h)), []).append(i)
+    touching = 0
+    for (cx, cy, cz), members in cells.items():
+        for dx in (-1, 0, 1):
+            for dy in (-1, 0, 1):
+                for dz in (-1, 0, 1):
+                    other = cells.get(((cx + dx) % nx, (cy + dy) % ny, cz + dz), [])
+                    for i in members:
+                        xi, yi, zi, di = pts[i]
+                        for j in other:
+                            if j <= i:
+                                continue
+                            xj, yj, zj, dj = pts[j]
+                            ex = (xi - xj + lx / 2) % lx - lx / 2
+                            ey = (yi - yj + ly / 2) % ly - ly / 2
+                            if ex * ex + ey * ey + (zi - zj) ** 2 < (0.5 * (di + dj)) ** 2:
+                                touching += 1
+    return 2.0 * touching / len(pts)
+
+
+print("| N | steps K | rounds R | compile + placement cpu s | set-up cpu s (1 step) | cpu s (K + 1 steps), spatial / by id | us per particle-step, spatial / by id | contacts per particle at the end | peak RSS MB | bytes per particle | load (1 min) |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
+for n in sizes:
+    side = 20 * 1e-5 * (n / 2000) ** 0.5
+    s = json.load(open(settle))
+    s.pop("bench")
+    s["name"] = "scaling: %d spheres" % n
+    s["domain"] = {"lx_m": side, "ly_m": side}
+    s["particles"].update({"count": n, "solids_volume_fraction": 0.15, "seed": 1})
+    s["numerics"].update({"dt_s": 2e-7, "sample_interval_s": 1.0})
+    s["stop"] = {"end_time_s": 1.0}
+    scene = os.path.join(work, "n%d.json" % n)
+    json.dump(s, open(scene, "w"))
+    load = open("/proc/loadavg").read().split()[0]
+    rounds = max(1, math.ceil(2e7 / (n * k)))
+    compile_cpu, _ = run([scene, "--explain"], os.path.join(work, "explain"))
+    one, many, rss = 0.0, {"SPATIAL": 0.0, "BY_ID": 0.0}, 0
+    for r in range(rounds):
+        # alternating: the set-up and the K-step runs in turn, the order swapped each round
+        jobs = [("1", None), ("K", "SPATIAL"), ("K", "BY_ID")]
+        for what, order in (jobs if r % 2 == 0 else jobs[::-1]):
+            if what == "1":
+                c, _ = run([scene, "--set", "stop.max_steps=1"], os.path.join(work, "o1"))
+                one += c
+            else:
+                c, m = run([scene, "--set", "stop.max_steps=%d" % (k + 1), "--set",
+                            "numerics.particle_storage=STORAGE_" + order],
+                           os.path.join(work, "ok" + order))
+                many[order] += c
+                if order == "SPATIAL":
+                    rss = max(rss, m)
+    a = open(os.path.join(work, "okSPATIAL", "particles.csv")).read()
+    if a != open(os.path.join(work, "okBY_ID", "particles.csv")).read():
+        sys.exit("the two storage orders gave different particles: the comparison is void")
+    z = coordination(os.path.join(work, "okSPATIAL", "particles.csv"), side, side)
+    us = {o: (many[o] - one) / (rounds * n * k) * 1e6 for o in many}
+    print("| %d | %d | %d | %.2f | %.3f | %.2f / %.2f | %.4f / %.4f | %.3f | %.0f | %.0f | %s |" % (
+        n, k, rounds, compile_cpu, one / rounds, many["SPATIAL"] / rounds, many["BY_ID"] / rounds,
+        us["SPATIAL"], us["BY_ID"], z, rss / 1024, rss * 1024 / n, load), flush=True)
 PY
-  load=$(cut -d' ' -f1 /proc/loadavg)
-  /usr/bin/time -f "%e %U %S %M" -o "$work/tc" "$sim" "$work/n$n.json" --explain > /dev/null 2>&1
-  /usr/bin/time -f "%e %U %S %M" -o "$work/t1" "$sim" "$work/n$n.json" --out "$work/o1" --set stop.max_steps=1 > /dev/null 2>&1
-  # the state re-sorted into cell order (numerics.particle_storage SPATIAL) and by id, one
-  # after the other: the same run, bit for bit, in two memory layouts
-  for order in SPATIAL BY_ID; do
-    /usr/bin/time -f "%e %U %S %M" -o "$work/tk$order" "$sim" "$work/n$n.json" --out "$work/ok$order" \
-      --set stop.max_steps=$((k + 1)) --set numerics.particle_storage=STORAGE_$order > /dev/null 2>&1
-  done
-  cmp -s "$work/okSPATIAL/particles.csv" "$work/okBY_ID/particles.csv" ||
-    { echo "the two storage orders gave different particles: the comparison is void" >&2; exit 1; }
-  read -r wc uc sc mc < "$work/tc"
-  read -r w1 u1 s1 m1 < "$work/t1"
-  read -r wk uk sk mk < "$work/tkSPATIAL"
-  read -r wb ub sb mb < "$work/tkBY_ID"
-  python3 -c "
-n, k = $n, $k
-c1, ck, cb = $u1 + $s1, $uk + $sk, $ub + $sb
-print('| %d | %d | %.2f | %.2f | %.2f / %.2f | %.4f / %.4f | %.0f | %.0f | %s |' % (n, k, $uc + $sc, c1, ck, cb, (ck - c1) / (n * k) * 1e6, (cb - c1) / (n * k) * 1e6, $mk / 1024, $mk * 1024 / n, '$load'))"
-done

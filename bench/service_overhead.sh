@@ -25,7 +25,10 @@
 #
 # --together runs the two sides of a round at the same time instead (one core each on a
 # 2-core machine): both see the same load, which a busy machine changes within seconds, so
-# the ratio of a round is steadier than that of two runs one after the other.
+# the ratio of a round is steadier than that of two runs one after the other. Each side is
+# pinned to one core (taskset: magfilt-sim, every thread of the daemon and its clients), and
+# the cores are swapped every round, so a difference between the two cores cancels in
+# the median of an even number of rounds.
 #
 # --instructions adds one run of each side under valgrind (callgrind, no cache
 # simulation): instructions executed, which the machine's load does not change (this
@@ -69,6 +72,7 @@ start_daemon() {  # start_daemon DB [PREFIX...]: sets daemon, cli
     > "$work/daemon.log" 2>&1 &
   daemon=$!
   cli=("$build/bin/magfilt" --server "127.0.0.1:$port")
+  cli_base=("${cli[@]}")
   for _ in $(seq 600); do "${cli[@]}" list > /dev/null 2>&1 && return; sleep 0.1; done
   echo "magfiltd did not start: $(tail -3 "$work/daemon.log")" >&2
   exit 1
@@ -88,7 +92,7 @@ json_field() { python3 -c "import json,sys;d=json.load(sys.stdin);r=d.get('resul
 echo "# magfilt $(git -C "$here" rev-parse --short HEAD 2> /dev/null || echo '?'), $(date -u '+%Y-%m-%d %H:%M UTC'), $(nproc) cores"
 echo "# scene $scene"
 echo "# reproduce: bench/service_overhead.sh ${args[*]:-build 9}${together:+ --together}${instr:+ --instructions $instr_scene}"
-if [[ -n $together ]]; then echo "# rounds: the two sides at once"; else echo "# rounds: alternating, sim first in odd rounds"; fi
+if [[ -n $together ]]; then echo "# rounds: the two sides at once, each pinned to one core, the cores swapped every round"; else echo "# rounds: alternating, sim first in odd rounds"; fi
 start_daemon "$work/bench.db"
 echo "| round | load (1 min) | sim cpu s | daemon cpu s (worker) | cpu daemon/sim | sim run s | daemon run s | run daemon/sim | sim process s | daemon submit-to-result s | total daemon/sim | sim start+output s | daemon submit s | daemon store s | daemon created-to-stored s |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
@@ -97,7 +101,7 @@ for ((r = 1; r <= rounds; r++)); do
   sim_run() {  # into $work/sim.out (it may run in the background)
     local t0; t0=$(now)
     rm -rf "$work/sim"
-    /usr/bin/time -f "%U %S" -o "$work/sim.time" "$build/bin/magfilt-sim" "$scene" --out "$work/sim" > /dev/null 2>&1
+    ${sim_pin[@]+"${sim_pin[@]}"} /usr/bin/time -f "%U %S" -o "$work/sim.time" "$build/bin/magfilt-sim" "$scene" --out "$work/sim" > /dev/null 2>&1
     echo "$(echo "$(now) - $t0" | bc -l) $(awk '{print $1 + $2}' "$work/sim.time") $(json_field wall_time_s wallTimeS < "$work/sim/result.json")" > "$work/sim.out"
   }
   daemon_run() {
@@ -125,6 +129,11 @@ print(t('end_time') - t('create_time'))")
   }
   load=$(cut -d' ' -f1 /proc/loadavg)
   if [[ -n $together ]]; then
+    # the sim on core r % 2, the daemon (all its threads) and its clients on the other
+    sim_core=$((r % 2)) d_core=$(((r + 1) % 2))
+    sim_pin=(taskset -c "$sim_core")
+    taskset -a -p -c "$d_core" "$daemon" > /dev/null
+    cli=(taskset -c "$d_core" "${cli_base[@]}")
     sim_run & sim_pid=$!
     daemon_run
     wait "$sim_pid"

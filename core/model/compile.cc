@@ -397,6 +397,7 @@ State make_state(const Model& m) {
   if (m.on.tangential) {
     s.wall_hist.assign(n, Vec3::Zero());
     s.top_hist.assign(n, Vec3::Zero());
+    s.wall_touch.assign(n, 0);
   }
   if (m.on.rotation) {
     s.omega.assign(n, Vec3::Zero());

@@ -284,6 +284,8 @@ void restore_checkpoint(const Model& m, std::string_view b, State& s, RunProgres
   r.vec_fixed(s.x, "x"), r.vec_fixed(s.v, "v"), r.vec_fixed(s.f, "f");
   r.vec_fixed(s.omega, "omega"), r.vec_fixed(s.torque, "torque");
   r.vec_fixed(s.wall_hist, "wall_hist"), r.vec_fixed(s.top_hist, "top_hist");
+  for (size_t i = 0; i < s.wall_touch.size(); ++i)
+    s.wall_touch[i] = (s.wall_hist[i].isZero(0) ? 0 : 1) | (s.top_hist[i].isZero(0) ? 0 : 2);
   r.vec_fixed(s.m, "moments");
   r.vec_fixed(s.a1, "a1"), r.vec_fixed(s.a2, "a2"), r.vec_fixed(s.aw1, "aw1");
   r.vec_fixed(s.aw2, "aw2"), r.vec_fixed(s.v1, "v1"), r.vec_fixed(s.v2, "v2");
@@ -350,6 +352,7 @@ void restore_checkpoint(const Model& m, std::string_view b, State& s, RunProgres
     w.ec.resize(s.near.j.size());
   }
   w.own_f.assign(n, Vec3::Zero());
+  w.touched.assign(n, 0);
   w.own_t.assign(n, Vec3::Zero());
   w.f.assign(n, Vec3::Zero());
   w.t.assign(n, Vec3::Zero());

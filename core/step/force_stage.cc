@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -69,22 +71,32 @@ struct BodyRange<std::tuple<T...>> {
       if (m.on.rotation) s.torque[i].setZero();
     }
     // boundaries: filter medium at z = 0, liquid surface above (paper 3.2)
+    // a tangential history is read where the particle touches its wall or its bit in
+    // wall_touch says it may be nonzero (zeroed once the contact ends): the other
+    // particles' histories are zero and not read
     const double top = s.flow.liquid_height;
+    const bool hist = m.on.tangential;
     for (int i = begin; i < end; ++i) {
       Vec3 ti = Vec3::Zero();
       const double a = s.props.radius[i];
       const double z = s.x[i].z();
-      Vec3* wall_xi = m.on.tangential ? &s.wall_hist[i] : nullptr;
-      Vec3* top_xi = m.on.tangential ? &s.top_hist[i] : nullptr;
-      if (z < a)
+      Vec3* wall_xi = hist ? &s.wall_hist[i] : nullptr;
+      Vec3* top_xi = hist ? &s.top_hist[i] : nullptr;
+      if (z < a) {
         wall_contact(m, s, i, a - z, Vec3(0, 0, 1), wall_xi, dt, commit, s.f[i], ti, max_overlap);
-      else if (commit && wall_xi && !wall_xi->isZero(0))  // mostly zero: no store then
+        if (commit && hist) s.wall_touch[i] |= 1;
+      } else if (commit && hist && (s.wall_touch[i] & 1)) {
         wall_xi->setZero();
-      if (top > 0 && z > top - a)
+        s.wall_touch[i] &= ~1;
+      }
+      if (top > 0 && z > top - a) {
         wall_contact(m, s, i, z - (top - a), Vec3(0, 0, -1), top_xi, dt, commit, s.f[i], ti,
                      max_overlap);
-      else if (commit && top_xi && !top_xi->isZero(0))
+        if (commit && hist) s.wall_touch[i] |= 2;
+      } else if (commit && hist && (s.wall_touch[i] & 2)) {
         top_xi->setZero();
+        s.wall_touch[i] &= ~2;
+      }
       if (m.on.rotation) s.torque[i] += ti;
     }
     // the far dipole part, held between its updates (terms/dipole.h)
@@ -98,6 +110,10 @@ using BodyFn = void (*)(const Model&, State&, double, bool, int, int, double&);
 // particles per block of the first pass: their state (~0.3 kB each) stays in a core's L2
 // cache from the integrator's kick to the slots' gather
 constexpr int kPassBlock = 1024;
+// rows per part of the one-thread sweep, and the first pass's lead over them beyond the
+// entries' reach: the fewer, the less of the state lies between a particle's first pass
+// and its row (~0.3 kB each)
+constexpr int kSweepBlock = 256;
 
 BodyFn body_fn(const Model& m) {
   using D = terms::Dispatch<terms::BodyTerms, 0, BodyRange<std::tuple<>>>;
@@ -138,11 +154,15 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
     s.far_step = s.step;
   }
   const BodyFn body_terms = body_fn(m);
-  // the skin criterion of the next step's list check, taken here when the pass moves the
-  // particles (their last move before that check), while they are in the cache
-  const bool skin_in_pass =
-      open_in_pass && (s.step + 1) % m.every_neighbor == 0 && s.x_at_build.size() == s.x.size();
-  std::atomic<bool> moved{false};
+  // the skin criterion of the next step's list check (neighbor.h), taken here when the
+  // pass moves the particles (their last move before that check): the largest drift
+  // dt |v| of the pass adds to the bound s.skin_travel, and only a bound beyond skin/2
+  // needs the exact pass over x and x_at_build. the same answer as that pass at every
+  // check; the margin covers the rounding of the sums
+  const bool track = open_in_pass && s.x_at_build.size() == s.x.size();
+  const bool skin_in_pass = track && (s.step + 1) % m.every_neighbor == 0;
+  if (!open_in_pass) s.skin_travel = std::numeric_limits<double>::infinity();
+  std::atomic<uint64_t> drift2{0};  // largest |v|^2 of the pass, as its (ordered) bits
   // one pass over the particles (body terms, walls, the held far part, the slots) in
   // blocks that stay in the cache, then one over the pair rows, which completes each
   // particle's force as its row ends (close finishes it there)
@@ -150,23 +170,63 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
     for (int b = begin; b < end; b += kPassBlock) {
       const int e = std::min(end, b + kPassBlock);
       if (open_in_pass) open(m, s, b, e);
-      if (skin_in_pass && moved_beyond_half_skin(m, s, b, e))
-        moved.store(true, std::memory_order_relaxed);
+      if (track) {
+        double v2 = 0;
+        for (int i = b; i < e; ++i) v2 = std::max(v2, s.v[i].squaredNorm());
+        uint64_t bits, seen = drift2.load(std::memory_order_relaxed);
+        std::memcpy(&bits, &v2, sizeof bits);  // non-negative doubles order as their bits
+        while (bits > seen &&
+               !drift2.compare_exchange_weak(seen, bits, std::memory_order_relaxed)) {
+        }
+      }
       body_terms(m, s, dt, commit, b, e, ov);
       gather_slots(m, s, b, e);
     }
   };
   auto record_skin = [&] {
+    if (!track) return;
+    double v2;
+    const uint64_t bits = drift2.load(std::memory_order_relaxed);
+    std::memcpy(&v2, &bits, sizeof v2);
+    s.skin_travel += m.dt * std::sqrt(v2);
     if (!skin_in_pass) return;
     s.moved_step = s.step + 1;
-    s.moved = moved.load(std::memory_order_relaxed);
+    s.moved = false;
+    if (s.skin_travel > 0.5 * m.skin * (1 - 1e-6)) {
+      const double d2 = max_displacement2(s, pool);
+      s.moved = d2 > 0.25 * m.skin * m.skin;
+      s.skin_travel = std::sqrt(d2);
+    }
   };
   // the threaded loop needs the per-entry results (sized for numerics.threads > 1)
   if (!pool || pool->chunks_for(n) <= 1 || s.pair.ef.size() != s.near.j.size()) {
     double ov = 0;
-    first(0, n, ov);
+    if (!s.slots_are_storage) {
+      first(0, n, ov);
+      pair_rows(m, s, dt, commit, 0, n, ov, close_in_rows);
+    } else {
+      // one sweep: the rows of a block follow the first pass a little ahead of them (as
+      // far as their entries reach: state.h PairList sweep_reach), the slots that entries
+      // reach across a periodic side (from sweep_tail on) passed first, so the rows and the
+      // closing kick find their particles still in the cache. the same bits as the first
+      // pass over all and then the rows (each is per particle, in any order and partition)
+      const PairList& L = s.near;
+      const int tail = std::clamp(L.sweep_tail, 0, n);
+      first(tail, n, ov);
+      int passed = 0;  // [0, passed) and [tail, n) have had the first pass
+      for (int b = 0; b < n; b += kSweepBlock) {
+        const int e = std::min(n, b + kSweepBlock);
+        const int need = std::min<int64_t>(tail, int64_t{e} + L.sweep_reach);
+        if (passed < need) {
+          const int upto = static_cast<int>(std::min<int64_t>(tail, int64_t{need} + kSweepBlock));
+          first(passed, upto, ov);
+          passed = upto;
+        }
+        pair_rows_part(m, s, dt, commit, 0, n, b, e, ov, close_in_rows);
+      }
+      if (passed < tail) first(passed, tail, ov);
+    }
     record_skin();
-    pair_rows(m, s, dt, commit, 0, n, ov, close_in_rows);
     close_after();
     s.max_overlap_rel = ov;
     return;
@@ -181,8 +241,12 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
     first(begin, end, slot[chunk].value);
   };
   pool->for_chunks(n, chunk_first);
-  record_skin();
+  // the first pass's largest overlap, the slots free for the skin criterion and the rows
   const int chunks = pool->chunks_for(n);
+  double ov = 0;
+  for (int c = 0; c < chunks; ++c) ov = std::max(ov, slot[c].value);
+  record_skin();
+  for (int c = 0; c < chunks; ++c) slot[c].value = 0;
   // one block of rows per thread (pool->row_split(): equal shares of the list's entries at
   // first, then of the time the blocks took), in one job: a block's rows, then, once every
   // block before it has finished its rows, the sums of its slots that those reach
@@ -206,8 +270,7 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
   pool->for_chunks(split.parts(), rows, 1);
   split.rebalance();
   close_after();
-  double ov = 0;
-  for (int c = 0; c < chunks; ++c) ov = std::max(ov, slot[c].value);
+  for (int b = 0; b < split.parts(); ++b) ov = std::max(ov, slot[b].value);
   s.max_overlap_rel = ov;
 }
 

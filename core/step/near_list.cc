@@ -109,6 +109,15 @@ void index_partners(PairList& L, int n, std::vector<int>& scratch, ThreadPool* p
       }
   });
   for (int q = 0; q < n; ++q) L.rev_offset[q + 1] += L.rev_offset[q];
+  // how far ahead the entries reach (state.h PairList sweep_tail, sweep_reach)
+  L.sweep_tail = n, L.sweep_reach = 0;
+  for (int k = 0; k < entries; ++k) {
+    const int ahead = L.j[k] - L.row[k];
+    if (ahead > n / 2)
+      L.sweep_tail = std::min(L.sweep_tail, L.j[k]);
+    else
+      L.sweep_reach = std::max(L.sweep_reach, ahead);
+  }
   L.rev_k.resize(entries);
   scratch.resize(n);
   std::copy(L.rev_offset.begin(), L.rev_offset.end() - 1, scratch.begin());
@@ -301,6 +310,7 @@ void build_near_list(const Model& m, State& s, ThreadPool* pool, bool resort) {
     w.ec.resize(entries);
   }
   if (static_cast<int>(w.own_f.size()) != n) w.own_f.assign(n, Vec3::Zero());
+  if (static_cast<int>(w.touched.size()) != n) w.touched.assign(n, 0);
   if (static_cast<int>(w.own_t.size()) != n) w.own_t.assign(n, Vec3::Zero());
   if (static_cast<int>(w.f.size()) != n) w.f.assign(n, Vec3::Zero());
   if (static_cast<int>(w.t.size()) != n) w.t.assign(n, Vec3::Zero());

@@ -258,6 +258,7 @@ void reserve_lists(const Model& m, State& s) {
     s.f_far.assign(n, Vec3::Zero());
   }
   w.own_f.assign(n, Vec3::Zero());
+  w.touched.assign(n, 0);
   w.own_t.assign(n, Vec3::Zero());
   // per-entry results: the threaded loop only
   if (m.threads > 1) {
@@ -278,24 +279,34 @@ void reserve_lists(const Model& m, State& s) {
   s.cell_next.reserve(n);
 }
 
-bool moved_beyond_half_skin(const Model& m, const State& s, int begin, int end) {
-  const double lim2 = 0.25 * m.skin * m.skin;
-  for (int i = begin; i < end; ++i)
-    if ((s.x[i] - s.x_at_build[i]).squaredNorm() > lim2) return true;
-  return false;
+double max_displacement2(const State& s, int begin, int end) {
+  double d2 = 0;
+  for (int i = begin; i < end; ++i) d2 = std::max(d2, (s.x[i] - s.x_at_build[i]).squaredNorm());
+  return d2;
 }
 
-bool lists_need_rebuild(const Model& m, const State& s, ThreadPool* pool) {
+bool moved_beyond_half_skin(const Model& m, const State& s, int begin, int end) {
+  return max_displacement2(s, begin, end) > 0.25 * m.skin * m.skin;
+}
+
+double max_displacement2(const State& s, ThreadPool* pool) {
+  const int n = static_cast<int>(s.x.size());
+  if (!pool || pool->chunks_for(n) <= 1) return max_displacement2(s, 0, n);
+  PartSlot* slot = pool->chunk_slots();
+  auto chunk = [&](int c, int begin, int end) { slot[c].value = max_displacement2(s, begin, end); };
+  pool->for_chunks(n, chunk);
+  double d2 = 0;
+  for (int c = 0; c < pool->chunks_for(n); ++c) d2 = std::max(d2, slot[c].value);
+  return d2;
+}
+
+bool lists_need_rebuild(const Model& m, State& s, ThreadPool* pool) {
   // found by the last step's force stage as it moved the particles
   if (s.moved_step == s.step) return s.moved;
-  auto moved = [&](int begin, int end) { return moved_beyond_half_skin(m, s, begin, end); };
-  if (!pool || pool->chunks_for(m.n) <= 1) return moved(0, m.n);
-  PartSlot* flag = pool->chunk_slots();
-  auto body = [&](int c, int begin, int end) { flag[c].value = moved(begin, end) ? 1 : 0; };
-  pool->for_chunks(m.n, body);
-  for (int c = 0; c < pool->chunks_for(m.n); ++c)
-    if (flag[c].value != 0) return true;
-  return false;
+  if (static_cast<int>(s.x_at_build.size()) != m.n) return true;
+  const double d2 = max_displacement2(s, pool);
+  s.skin_travel = std::sqrt(d2);
+  return d2 > 0.25 * m.skin * m.skin;
 }
 
 void rebuild_lists(const Model& m, State& s, ThreadPool* pool) {
@@ -340,6 +351,7 @@ void rebuild_lists(const Model& m, State& s, ThreadPool* pool) {
   std::fill(s.wrap_sx.begin(), s.wrap_sx.end(), 0);
   std::fill(s.wrap_sy.begin(), s.wrap_sy.end(), 0);
   s.x_at_build = s.x;
+  s.skin_travel = 0;
 }
 
 }  // namespace magfilt

@@ -50,11 +50,19 @@ Vec3 contact_spring(const State& s, int i, int j);
 // largest displacement since the last build > skin/2: the lists must be rebuilt. on the
 // pool when given; the answer the force stage found for this step (s.moved_step) when it
 // moved the particles itself.
-bool lists_need_rebuild(const Model& m, const State& s, ThreadPool* pool = nullptr);
+// evaluated here, it also sets s.skin_travel to the largest displacement.
+bool lists_need_rebuild(const Model& m, State& s, ThreadPool* pool = nullptr);
+
+// the largest squared displacement since the last build over storage indices [begin, end)
+double max_displacement2(const State& s, int begin, int end);
 
 // whether a particle of storage indices [begin, end) moved more than skin/2 since the last
 // build (the criterion of lists_need_rebuild over a part of the particles)
 bool moved_beyond_half_skin(const Model& m, const State& s, int begin, int end);
+
+// the largest squared displacement over the state, on the pool when given (max is exact:
+// any partition gives the same value)
+double max_displacement2(const State& s, ThreadPool* pool);
 
 // reserves every list, its scratch and the cell grid for the densest state the scene can
 // reach (a random close packing, solid fraction 0.64, over the whole liquid height), so

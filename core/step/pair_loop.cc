@@ -10,6 +10,9 @@
 // or many: the same additions in the same order, the same bits.
 #include "core/step/pair_loop.h"
 
+#include <cstdint>
+#include <cstring>
+
 #include <algorithm>
 #include <cmath>
 #include <tuple>
@@ -53,6 +56,15 @@ SlotView slot_view(const State& s) {
 
 namespace {
 
+// a slot's completed pair sum onto its particle. a sum of +0 in every component (no pair
+// added to it) is left out, whichever path completed it, so a slot no contact touched need
+// not be read (Rows::finish_row), and the bits are the same for any partition
+[[gnu::always_inline]] inline void add_sum(Vec3& to, const Vec3& sum) {
+  uint64_t b[3];
+  std::memcpy(b, sum.data(), sizeof b);
+  if ((b[0] | b[1] | b[2]) != 0) to += sum;
+}
+
 template <class Terms, int kRot>
 struct Rows;
 
@@ -65,33 +77,41 @@ struct Rows<std::tuple<T...>, kRot> {
   static constexpr bool kFriction = (... || std::is_same_v<T, terms::ContactTangential>);
   static constexpr bool kTorque = kRot != 0 && kFriction;
 
-  static void run(const Model& m, State& s, double dt, bool commit, int begin, int end,
-                  double& max_overlap, RangeFn close) {
+  // rows [from, to) of the block [begin, end)
+  static void run(const Model& m, State& s, double dt, bool commit, int begin, int end, int from,
+                  int to, double& max_overlap, RangeFn close) {
     if constexpr (!kBeyondContact)
-      contacts_only(m, s, dt, commit, begin, end, max_overlap, close);
+      contacts_only(m, s, dt, commit, begin, end, from, to, max_overlap, close);
     else
-      every_entry(m, s, dt, commit, begin, end, max_overlap, close);
+      every_entry(m, s, dt, commit, begin, end, from, to, max_overlap, close);
   }
 
   // p's sum complete (every entry reaching it added): onto the particle. the row's own sum
   // fi, ti (every_entry), or held in own_f, own_t (contacts_only: fi, ti zero). false when
   // an earlier block reaches p: reduce_pairs completes it
+  // kSparse (contacts_only): a slot no contact touched has zero sums, which add nothing
+  // (add_sum): its finish reads none of them
+  template <bool kSparse = false>
   [[gnu::always_inline]] static bool finish_row(State& s, int begin, int p, const Vec3& fi,
                                                 const Vec3& ti) {
     PairScratch& w = s.pair;
     if (s.near.first_row[p] < begin) {
-      w.own_f[p] += fi;
-      if constexpr (kTorque) w.own_t[p] += ti;
+      if constexpr (!kSparse) {
+        w.own_f[p] += fi;
+        if constexpr (kTorque) w.own_t[p] += ti;
+      }
       return false;
     }
+    if constexpr (kSparse) {
+      if (!w.touched[p]) return true;
+      w.touched[p] = 0;
+    }
     const int i = s.slot_id[p];
-    const Vec3 fp = w.f[p] + (w.own_f[p] + fi);
-    s.f[i] += fp;
+    add_sum(s.f[i], w.f[p] + (w.own_f[p] + fi));
     w.f[p].setZero();
     w.own_f[p].setZero();
     if constexpr (kTorque) {
-      const Vec3 tp = w.t[p] + (w.own_t[p] + ti);
-      s.torque[i] += tp;
+      add_sum(s.torque[i], w.t[p] + (w.own_t[p] + ti));
       w.t[p].setZero();
       w.own_t[p].setZero();
     }
@@ -142,12 +162,12 @@ struct Rows<std::tuple<T...>, kRot> {
   // finished: no branch depends on where a row ends, which a moving bed cannot predict
   // (the scan's touching test is the one left)
   static void contacts_only(const Model& m, State& s, double dt, bool commit, int begin, int end,
-                            double& max_overlap, RangeFn close) {
+                            int from, int to, double& max_overlap, RangeFn close) {
     PairList& L = s.near;
     PairScratch& w = s.pair;
     const int* first = L.first_row.data();
     terms::ContactBatch contacts;
-    const int k_last = L.offset[end];
+    const int k_last = L.offset[to];
     const SlotView sv = slot_view(s);
     const terms::PairCtx c{m, sv, L.hist.data(), dt, commit, &contacts};
     // one block of every row completes every sum; else the entries whose partner's sum
@@ -155,9 +175,9 @@ struct Rows<std::tuple<T...>, kRot> {
     const bool whole = begin == 0 && end == static_cast<int>(L.offset.size()) - 1;
     const Vec3 zero = Vec3::Zero();
     double max_ov = max_overlap;
-    int p_done = begin;  // rows before p_done are finished
-    Closing closing{m, s, close, begin};
-    for (int k0 = L.offset[begin]; k0 < k_last;) {
+    int p_done = from;  // rows before p_done are finished
+    Closing closing{m, s, close, from};
+    for (int k0 = L.offset[from]; k0 < k_last;) {
       contacts.fill<kTorque, kFriction>(m, sv, L, k0, k_last, dt, commit);
       const int k1 = contacts.k_end;
       if (!whole)
@@ -176,35 +196,37 @@ struct Rows<std::tuple<T...>, kRot> {
         e.ai = sv.a[e.p];
         terms::PairOut o;
         (T::template add<kTorque>(c, e, o), ...);
-        add_entry(w, whole || (e.q < end && first[e.q] >= begin), e, o, w.own_f[e.p], w.own_t[e.p],
-                  max_ov);
+        const bool in_block = whole || (e.q < end && first[e.q] >= begin);
+        add_entry(w, in_block, e, o, w.own_f[e.p], w.own_t[e.p], max_ov);
+        w.touched[e.p] = 1;
+        if (in_block) w.touched[e.q] = 1;
       }
       k0 = k1;
-      for (; p_done < end && L.offset[p_done + 1] <= k0; ++p_done)
-        closing.finished(p_done, finish_row(s, begin, p_done, zero, zero));
+      for (; p_done < to && L.offset[p_done + 1] <= k0; ++p_done)
+        closing.finished(p_done, finish_row<true>(s, begin, p_done, zero, zero));
       closing.flush(p_done);
     }
-    for (; p_done < end; ++p_done)
-      closing.finished(p_done, finish_row(s, begin, p_done, zero, zero));
-    closing.flush(end);
+    for (; p_done < to; ++p_done)
+      closing.finished(p_done, finish_row<true>(s, begin, p_done, zero, zero));
+    closing.flush(to);
     max_overlap = max_ov;
   }
 
   // a term beyond contact acts: every entry is visited
   static void every_entry(const Model& m, State& s, double dt, bool commit, int begin, int end,
-                          double& max_overlap, RangeFn close) {
+                          int from, int to, double& max_overlap, RangeFn close) {
     PairList& L = s.near;
     PairScratch& w = s.pair;
     const int* first = L.first_row.data();
     // the contacts of the entries ahead, evaluated together (terms/contact_batch.h)
     terms::ContactBatch contacts;
-    const int k_last = L.offset[end];
-    contacts.k_end = L.offset[begin];
+    const int k_last = L.offset[to];
+    contacts.k_end = L.offset[from];
     const SlotView sv = slot_view(s);
     const terms::PairCtx c{m, sv, L.hist.data(), dt, commit, &contacts};
     double max_ov = max_overlap;
-    Closing closing{m, s, close, begin};
-    for (int p = begin; p < end; ++p) {
+    Closing closing{m, s, close, from};
+    for (int p = from; p < to; ++p) {
       const Vec3 xi = sv.x[p];
       const double ai = sv.a[p];
       Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
@@ -227,12 +249,12 @@ struct Rows<std::tuple<T...>, kRot> {
       closing.finished(p, finish_row(s, begin, p, fi, ti));
       if (p + 1 - closing.run >= kCloseRun) closing.flush(p + 1);  // while in the cache
     }
-    closing.flush(end);
+    closing.flush(to);
     max_overlap = max_ov;
   }
 };
 
-using RowsFn = void (*)(const Model&, State&, double, bool, int, int, double&, RangeFn);
+using RowsFn = void (*)(const Model&, State&, double, bool, int, int, int, int, double&, RangeFn);
 
 struct RowsTable {
   template <class Subset, int kExtra>
@@ -245,10 +267,15 @@ struct RowsTable {
 
 void pair_rows(const Model& m, State& s, double dt, bool commit, int begin, int end,
                double& max_overlap, RangeFn close) {
+  pair_rows_part(m, s, dt, commit, begin, end, begin, end, max_overlap, close);
+}
+
+void pair_rows_part(const Model& m, State& s, double dt, bool commit, int begin, int end, int from,
+                    int to, double& max_overlap, RangeFn close) {
   const unsigned mask = terms::active_mask<terms::PairTerms>(m);
   const unsigned rot = m.on.rotation ? 1 : 0;
   terms::Dispatch<terms::PairTerms, 1, RowsTable>::pick(mask, rot)(m, s, dt, commit, begin, end,
-                                                                   max_overlap, close);
+                                                                   from, to, max_overlap, close);
 }
 
 void reduce_pairs(const Model& m, State& s, int begin, int end, RangeFn close) {
@@ -265,12 +292,13 @@ void reduce_pairs(const Model& m, State& s, int begin, int end, RangeFn close) {
       if (torque) t -= a * w.ec[k];
     }
     const int i = s.slot_id[q];
-    s.f[i] += f + w.own_f[q];
+    add_sum(s.f[i], f + w.own_f[q]);
     w.own_f[q].setZero();
     if (torque) {
-      s.torque[i] += t + w.own_t[q];
+      add_sum(s.torque[i], t + w.own_t[q]);
       w.own_t[q].setZero();
     }
+    w.touched[q] = 0;
     if (close) close(m, s, i, i + 1);
   }
 }

@@ -30,6 +30,12 @@ SlotView slot_view(const State& s);
 void pair_rows(const Model& m, State& s, double dt, bool commit, int begin, int end,
                double& max_overlap, RangeFn close = nullptr);
 
+// rows [from, to) of the block [begin, end) (begin <= from <= to <= end): the block's rows
+// in parts, in order, give the bits of pair_rows over the block. before a part, every slot
+// its entries reach must hold this step's positions and velocities.
+void pair_rows_part(const Model& m, State& s, double dt, bool commit, int begin, int end, int from,
+                    int to, double& max_overlap, RangeFn close = nullptr);
+
 // the slots of block [begin, end) that a row before the block reaches: their sums from the
 // kept per-entry results, in the order one block adds them (bit-identical), added to s.f
 // and s.torque; then close. after the pair_rows of every block.

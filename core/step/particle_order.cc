@@ -18,6 +18,7 @@ void init_storage(const Model& m, State& s) {
     s.permute_scratch.reserve(n);
     s.permute_scalar.reserve(n);
     s.permute_int.reserve(n);
+    s.permute_byte.reserve(n);
     s.x_by_id.reserve(n);
     s.v_by_id.reserve(n);
   }
@@ -66,6 +67,7 @@ void permute_storage(State& s, const std::vector<int>& order, ThreadPool* pool) 
   for (auto* a : {&p.radius, &p.mass, &p.inv_mass, &p.inv_inertia, &p.drag_coef, &p.moment})
     permute_one(*a, s.permute_scalar, order, pool);
   for (auto* a : {&s.id, &s.wrap_sx, &s.wrap_sy}) permute_one(*a, s.permute_int, order, pool);
+  permute_one(s.wall_touch, s.permute_byte, order, pool);
   for (int i = 0; i < static_cast<int>(s.id.size()); ++i) s.index_of[s.id[i]] = i;
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "core/filtration/cake.h"
@@ -34,7 +35,11 @@ struct PairList {
   std::vector<int> rev_offset, rev_k;  // near list: entries by partner (rows + 1, size())
   std::vector<int> first_row;          // near list: lowest row reaching each slot (rows)
   std::vector<int> row;                // near list: the row of each entry (size())
-  double cutoff = 0;                   // list radius = interaction cut-off + skin [m]
+  // near list: the entries reaching more than rows/2 slots ahead (across a periodic side)
+  // reach slots >= sweep_tail only; every other entry reaches at most sweep_reach slots
+  // ahead of its row (the force stage's lagged sweep, force_stage.cc)
+  int sweep_tail = 0, sweep_reach = 0;
+  double cutoff = 0;  // list radius = interaction cut-off + skin [m]
   int builds = 0;
   void clear_entries() {
     j.clear();
@@ -71,6 +76,9 @@ struct PairScratch {
   // (only those are written)
   std::vector<Vec3> own_f, own_t;
   std::vector<Vec3> ef, ec;
+  // per slot, set where a contact added to f, t or own_f, own_t in this pass (contact-only
+  // rows): an unset slot's sums are zero, and its finish reads none of them
+  std::vector<uint8_t> touched;
 };
 
 // the entries one chunk of rows found at a threaded near-list build, before they are
@@ -141,6 +149,9 @@ struct State {
   std::vector<Vec3> omega, torque;
   // tangential history against the filter medium and the liquid surface (per particle)
   std::vector<Vec3> wall_hist, top_hist;
+  // which of those may be nonzero (bit 0 wall_hist, bit 1 top_hist): the force stage reads
+  // a history only where its particle touches the wall or its bit is set (force_stage.cc)
+  std::vector<uint8_t> wall_touch;
   // magnetic moments (FIXED: along the field; MUTUAL: iterated) and the local fields
   std::vector<Vec3> m, h_scratch;
   laws::MutualResult mutual;
@@ -158,6 +169,11 @@ struct State {
   // start of step moved_step (-1: not known; the criterion is then evaluated)
   int64_t moved_step = -1;
   bool moved = false;
+  // an upper bound of the largest displacement since the last near-list build [m]: the
+  // exact criterion (a pass over x and x_at_build) is evaluated only once it exceeds
+  // skin/2. the force stage adds each step's largest drift dt |v| as it moves the
+  // particles; infinite when something else moved them (the criterion then sets it)
+  double skin_travel = std::numeric_limits<double>::infinity();
   std::vector<int> cell_head, cell_next;  // cell-list scratch
   std::vector<int> wrap_sx, wrap_sy;      // box lengths each particle moved by at the last wrap
   // spatial order of the near list (cells, particle ids increasing within a cell, at the
@@ -194,6 +210,7 @@ struct State {
   std::vector<Vec3> permute_scratch;   // one array's old values during a re-sort
   std::vector<double> permute_scalar;
   std::vector<int> permute_int;
+  std::vector<uint8_t> permute_byte;
 
   // diagnostics
   double max_overlap_rel = 0;  // largest overlap / smaller diameter at the last force call
