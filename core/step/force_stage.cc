@@ -114,6 +114,11 @@ constexpr int kPassBlock = 1024;
 // entries' reach: the fewer, the less of the state lies between a particle's first pass
 // and its row (~0.3 kB each)
 constexpr int kSweepBlock = 256;
+// the sweep pays while the state between a particle's first pass and its row stays in a
+// core's L2 cache: measured on a 1 MB L2, a moving bed at 8000 particles (entries reach
+// 450-640 slots) took 0.90x the time of the two passes, at 32000 (909 slots) 1.03x, a
+// suspension of 1e5 (1621 slots) 1.16x
+constexpr int kSweepMaxReach = 768;
 
 BodyFn body_fn(const Model& m) {
   using D = terms::Dispatch<terms::BodyTerms, 0, BodyRange<std::tuple<>>>;
@@ -201,7 +206,7 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
   // the threaded loop needs the per-entry results (sized for numerics.threads > 1)
   if (!pool || pool->chunks_for(n) <= 1 || s.pair.ef.size() != s.near.j.size()) {
     double ov = 0;
-    if (!s.slots_are_storage) {
+    if (!s.slots_are_storage || s.near.sweep_reach > kSweepMaxReach) {
       first(0, n, ov);
       pair_rows(m, s, dt, commit, 0, n, ov, close_in_rows);
     } else {
