@@ -277,7 +277,10 @@ Status JobServiceImpl::create(const Caller& who, const v1::CreateJobRequest& req
   *job.mutable_scene() = req.scene();
   // the same scene (seed included) run by this build before: its result, not a new run
   if (!req.recompute()) {
-    if (std::string from = store_.insert_cached(job, scene_json); !from.empty()) {
+    std::optional<std::pair<std::string, std::string>> seen;
+    std::string from = store_.insert_cached(job, scene_json, rid, digest, &seen);
+    if (seen) return seen->second == digest ? same_request(seen->first) : conflict(seen->first);
+    if (!from.empty()) {
       spdlog::info("job {}: by {} ({}), a copy of job {} (same scene {} and code version)",
                    job.id(), who.who(), job.display_name(), from, job.scene_hash().substr(0, 12));
       auto stored = load(job.id(), true);

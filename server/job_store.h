@@ -117,8 +117,14 @@ class JobStore {
   std::string find_cached(const std::string& scene_hash, const std::string& code_version);
   // inserts job as a SUCCEEDED copy of the job find_cached names (result, samples and
   // particles copied, cached_from set) in one transaction; "" when no such job is stored
-  // (any more), and nothing was inserted. Returns the id copied from.
-  std::string insert_cached(const v1::Job& job, const std::string& scene_json);
+  // (any more), and nothing was inserted. Returns the id copied from. With a request_id
+  // the copy records it, checked in the same transaction as insert_job_once does: a job
+  // already stored for (owner, request_id) is put in *existing (its id and request_hash)
+  // and nothing is inserted.
+  std::string insert_cached(const v1::Job& job, const std::string& scene_json,
+                            const std::string& request_id = "",
+                            const std::string& request_hash = "",
+                            std::optional<std::pair<std::string, std::string>>* existing = nullptr);
   // the results of the newest SUCCEEDED jobs computed by this daemon's executors (not
   // copies, not imports), newest first, at most limit (the measured rates a cost
   // estimate is calibrated on).

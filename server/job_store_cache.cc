@@ -28,14 +28,34 @@ std::string JobStore::find_cached(const std::string& scene_hash, const std::stri
   return id;
 }
 
-std::string JobStore::insert_cached(const v1::Job& job, const std::string& scene_json) {
+std::string JobStore::insert_cached(const v1::Job& job, const std::string& scene_json,
+                                    const std::string& request_id, const std::string& request_hash,
+                                    std::optional<std::pair<std::string, std::string>>* existing) {
   std::lock_guard lk(mu_);
   db::Tx tx(db_);
+  if (!request_id.empty()) {
+    // a retry that raced the first request past find_request: that request's job
+    auto& seen =
+        db_.prepare("SELECT id, request_hash FROM jobs WHERE owner = ?1 AND request_id = ?2");
+    seen.bind(1, job.owner()).bind(2, request_id);
+    if (seen.step()) {
+      if (existing) *existing = std::make_pair(seen.col_text(0), seen.col_text(1));
+      seen.reset();
+      return "";
+    }
+    seen.reset();
+  }
   auto& st = db_.prepare(kFindSource);
   st.bind(1, job.scene_hash()).bind(2, job.code_version()).bind(3, int64_t(v1::SUCCEEDED));
   std::string from = st.step() ? st.col_text(0) : "";
   st.reset();
   if (from.empty() || !insert_cached_locked(job, scene_json, from)) return "";
+  if (!request_id.empty())
+    db_.prepare("UPDATE jobs SET request_id = ?1, request_hash = ?2 WHERE id = ?3")
+        .bind(1, request_id)
+        .bind(2, request_hash)
+        .bind(3, job.id())
+        .run();
   tx.commit();
   return from;
 }

@@ -267,6 +267,36 @@ TEST_F(ApiTest, ThreeIdenticalCreateJobsWithOneRequestIdMakeOneJob) {
   EXPECT_NE(a.id(), b.id());
 }
 
+// a request served from the result cache keeps its request_id: its retries, one after
+// the other and at once, are that copy, not a copy each
+TEST_F(ApiTest, RetriesOfARequestServedFromTheCacheMakeOneJob) {
+  v1::Job first;
+  ASSERT_TRUE(d_->stub().CreateJob(TestDaemon::ctx().get(), create_request(""), &first).ok());
+  EXPECT_EQ(wait_for_state(*d_, first.id(), v1::SUCCEEDED).state(), v1::SUCCEEDED);
+  std::vector<std::string> ids(3);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < 3; ++i) {
+    threads.emplace_back([&, i] {
+      v1::Job job;
+      auto st = d_->stub().CreateJob(TestDaemon::ctx().get(), create_request("cached-7"), &job);
+      EXPECT_TRUE(st.ok()) << st.error_message();
+      EXPECT_EQ(job.state(), v1::SUCCEEDED);
+      ids[size_t(i)] = job.id();
+    });
+  }
+  for (auto& t : threads) t.join();
+  v1::Job again;
+  ASSERT_TRUE(
+      d_->stub().CreateJob(TestDaemon::ctx().get(), create_request("cached-7"), &again).ok());
+  EXPECT_NE(ids[0], first.id());  // a copy of the first job, under its own id
+  EXPECT_EQ(ids[0], ids[1]);
+  EXPECT_EQ(ids[1], ids[2]);
+  EXPECT_EQ(again.id(), ids[0]);
+  std::vector<std::string> listed;
+  ASSERT_TRUE(list("display_name=idempotent", &listed).ok());
+  EXPECT_EQ(listed.size(), 2u);  // the first job and the one copy
+}
+
 TEST_F(ApiTest, ARequestIdReusedForAnotherRequestIsAlreadyExists) {
   v1::Job job;
   ASSERT_TRUE(d_->stub().CreateJob(TestDaemon::ctx().get(), create_request("r-1"), &job).ok());
