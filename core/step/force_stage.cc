@@ -196,12 +196,7 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
     s.skin_travel += m.dt * std::sqrt(v2);
     if (!skin_in_pass) return;
     s.moved_step = s.step + 1;
-    s.moved = false;
-    if (s.skin_travel > 0.5 * m.skin * (1 - 1e-6)) {
-      const double d2 = max_displacement2(s, pool);
-      s.moved = d2 > 0.25 * m.skin * m.skin;
-      s.skin_travel = std::sqrt(d2);
-    }
+    s.moved = s.skin_travel > 0.5 * m.skin * (1 - 1e-6) && beyond_half_skin(m, s, pool);
   };
   // the threaded loop needs the per-entry results (sized for numerics.threads > 1)
   if (!pool || pool->chunks_for(n) <= 1 || s.pair.ef.size() != s.near.j.size()) {

@@ -304,6 +304,10 @@ bool lists_need_rebuild(const Model& m, State& s, ThreadPool* pool) {
   // found by the last step's force stage as it moved the particles
   if (s.moved_step == s.step) return s.moved;
   if (static_cast<int>(s.x_at_build.size()) != m.n) return true;
+  return beyond_half_skin(m, s, pool);
+}
+
+bool beyond_half_skin(const Model& m, State& s, ThreadPool* pool) {
   const double d2 = max_displacement2(s, pool);
   s.skin_travel = std::sqrt(d2);
   return d2 > 0.25 * m.skin * m.skin;

@@ -64,6 +64,10 @@ bool moved_beyond_half_skin(const Model& m, const State& s, int begin, int end);
 // any partition gives the same value)
 double max_displacement2(const State& s, ThreadPool* pool);
 
+// the exact skin criterion over the state (the largest displacement since the last build >
+// skin/2), which also sets s.skin_travel to that displacement; on the pool when given.
+bool beyond_half_skin(const Model& m, State& s, ThreadPool* pool = nullptr);
+
 // reserves every list, its scratch and the cell grid for the densest state the scene can
 // reach (a random close packing, solid fraction 0.64, over the whole liquid height), so
 // that no later build allocates. called once by make_state().

@@ -2,6 +2,7 @@
 // tokens, idempotent CreateJob (request_id) and google.rpc.BadRequest details, in the
 // store and through an in-process daemon.
 #include <iostream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -235,19 +236,28 @@ v1::CreateJobRequest create_request(const std::string& request_id, double end_ti
   return req;
 }
 
-TEST_F(ApiTest, ThreeIdenticalCreateJobsWithOneRequestIdMakeOneJob) {
+// three identical CreateJob calls with request_id at once; each answer's job id (and its
+// state checked when `state` is given)
+std::vector<std::string> create_at_once(TestDaemon& d, const std::string& request_id,
+                                        std::optional<v1::JobState> state = std::nullopt) {
   std::vector<std::string> ids(3);
   std::vector<std::thread> threads;
-  // concurrent, as retries after a lost answer may be.
   for (int i = 0; i < 3; ++i) {
     threads.emplace_back([&, i] {
       v1::Job job;
-      auto st = d_->stub().CreateJob(TestDaemon::ctx().get(), create_request("run-42"), &job);
+      auto st = d.stub().CreateJob(TestDaemon::ctx().get(), create_request(request_id), &job);
       EXPECT_TRUE(st.ok()) << st.error_message();
+      if (state) EXPECT_EQ(job.state(), *state);
       ids[size_t(i)] = job.id();
     });
   }
   for (auto& t : threads) t.join();
+  return ids;
+}
+
+TEST_F(ApiTest, ThreeIdenticalCreateJobsWithOneRequestIdMakeOneJob) {
+  // concurrent, as retries after a lost answer may be.
+  const std::vector<std::string> ids = create_at_once(*d_, "run-42");
   EXPECT_FALSE(ids[0].empty());
   EXPECT_EQ(ids[0], ids[1]);
   EXPECT_EQ(ids[1], ids[2]);
@@ -273,18 +283,7 @@ TEST_F(ApiTest, RetriesOfARequestServedFromTheCacheMakeOneJob) {
   v1::Job first;
   ASSERT_TRUE(d_->stub().CreateJob(TestDaemon::ctx().get(), create_request(""), &first).ok());
   EXPECT_EQ(wait_for_state(*d_, first.id(), v1::SUCCEEDED).state(), v1::SUCCEEDED);
-  std::vector<std::string> ids(3);
-  std::vector<std::thread> threads;
-  for (int i = 0; i < 3; ++i) {
-    threads.emplace_back([&, i] {
-      v1::Job job;
-      auto st = d_->stub().CreateJob(TestDaemon::ctx().get(), create_request("cached-7"), &job);
-      EXPECT_TRUE(st.ok()) << st.error_message();
-      EXPECT_EQ(job.state(), v1::SUCCEEDED);
-      ids[size_t(i)] = job.id();
-    });
-  }
-  for (auto& t : threads) t.join();
+  const std::vector<std::string> ids = create_at_once(*d_, "cached-7", v1::SUCCEEDED);
   v1::Job again;
   ASSERT_TRUE(
       d_->stub().CreateJob(TestDaemon::ctx().get(), create_request("cached-7"), &again).ok());
