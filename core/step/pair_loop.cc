@@ -70,10 +70,10 @@ struct Rows;
 
 template <class... T, int kRot>
 struct Rows<std::tuple<T...>, kRot> {
-  // a term beyond contact needs the centre distance of every entry
-  static constexpr bool kBeyondContact =
-      (... || (std::is_same_v<T, terms::DoubleLayer> || std::is_same_v<T, terms::VanDerWaals> ||
-               std::is_same_v<T, terms::MagneticDipole>));
+  // a term beyond contact needs the geometry of every entry
+  static constexpr bool kBeyondContact = (... || !terms::contact_term<T>());
+  // the contact terms lead the list: an entry's sum adds them first, as the lanes do
+  static_assert(terms::contacts_first<std::tuple<T...>>());
   static constexpr bool kFriction = (... || std::is_same_v<T, terms::ContactTangential>);
   static constexpr bool kTorque = kRot != 0 && kFriction;
 
@@ -212,45 +212,86 @@ struct Rows<std::tuple<T...>, kRot> {
     max_overlap = max_ov;
   }
 
-  // a term beyond contact acts: every entry is visited
+  // a term beyond contact acts: every entry is visited, a run of entries at a time in
+  // lanes (terms/pair_lanes.h): the contact terms put each contact's result into its lane,
+  // the terms beyond contact add theirs over all lanes, then the lanes go to their rows'
+  // and partners' sums in entry order (the same additions, in the same order, as each
+  // entry's terms one after the other)
   static void every_entry(const Model& m, State& s, double dt, bool commit, int begin, int end,
                           int from, int to, double& max_overlap, RangeFn close) {
     PairList& L = s.near;
     PairScratch& w = s.pair;
     const int* first = L.first_row.data();
-    // the contacts of the entries ahead, evaluated together (terms/contact_batch.h)
+    const int* offset = L.offset.data();
     terms::ContactBatch contacts;
-    const int k_last = L.offset[to];
-    contacts.k_end = L.offset[from];
+    terms::PairLanes lanes;
+    Vec3 lane_c[terms::PairLanes::kCap];  // n x F_t of a contact's lane, else zero (kTorque)
+    const int k_last = offset[to];
     const SlotView sv = slot_view(s);
     const terms::PairCtx c{m, sv, L.hist.data(), dt, commit, &contacts};
     double max_ov = max_overlap;
     Closing closing{m, s, close, from};
-    for (int p = from; p < to; ++p) {
-      const Vec3 xi = sv.x[p];
-      const double ai = sv.a[p];
-      Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
-      for (int k = L.offset[p]; k < L.offset[p + 1]; ++k) {
-        if (k == contacts.k_end) contacts.fill<kTorque, kFriction>(m, sv, L, k, k_last, dt, commit);
-        terms::Pair e;
-        e.p = p;
-        e.q = L.j[k];
-        e.k = k;
-        e.ai = ai;
-        // the terms beyond contact need the geometry (the contact terms read the batch)
-        e.aj = sv.a[e.q];
-        e.d = xi - sv.x[e.q] - Vec3(L.sx[k] * m.lx, L.sy[k] * m.ly, 0.0);
-        e.r2 = e.d.squaredNorm();
-        e.r = std::sqrt(e.r2);
-        terms::PairOut o;
-        (T::template add<kTorque>(c, e, o), ...);
-        add_entry(w, e.q < end && first[e.q] >= begin, e, o, fi, ti, max_ov);
-      }
+    int p = from;  // the row of the next entry, and its sums so far
+    Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
+    auto finish = [&] {
       closing.finished(p, finish_row(s, begin, p, fi, ti));
       if (p + 1 - closing.run >= kCloseRun) closing.flush(p + 1);  // while in the cache
+      ++p;
+      fi.setZero();
+      ti.setZero();
+    };
+    for (int k0 = offset[from]; k0 < k_last;) {
+      // a run: up to kCap entries, or the entries of the batch's kCap contacts
+      lanes.load(m, sv, L, k0, std::min(k_last, k0 + terms::PairLanes::kCap));
+      contacts.fill<kTorque, kFriction>(m, sv, L, lanes, dt, commit);
+      const int k1 = contacts.k_end;
+      if constexpr (kTorque)
+        for (int l = 0; l < lanes.n; ++l) lane_c[l].setZero();
+      for (int n = 0; n < contacts.count; ++n) {
+        terms::Pair e;
+        e.k = contacts.k[n];
+        e.p = contacts.p[n];
+        e.q = contacts.q[n];
+        e.ai = sv.a[e.p];
+        terms::PairOut o;
+        (add_contact<T>(c, e, o), ...);
+        if (o.overlap > max_ov * o.overlap_d) max_ov = o.overlap / o.overlap_d;
+        const int l = e.k - k0;
+        lanes.fx[l] = o.f.x(), lanes.fy[l] = o.f.y(), lanes.fz[l] = o.f.z();
+        if constexpr (kTorque) lane_c[l] = o.c;
+      }
+      (add_beyond_contact<T>(c, lanes), ...);
+      for (int l = 0; l < lanes.n; ++l) {
+        const int k = k0 + l;
+        while (k == offset[p + 1]) finish();
+        const Vec3 f(lanes.fx[l], lanes.fy[l], lanes.fz[l]);
+        const int q = lanes.q[l];
+        fi += f;
+        if constexpr (kTorque) ti -= lanes.ai[l] * lane_c[l];
+        if (q < end && first[q] >= begin) {
+          w.f[q] -= f;
+          if constexpr (kTorque) w.t[q] -= lanes.aj[l] * lane_c[l];
+        } else {
+          w.ef[k] = f;
+          if constexpr (kTorque) w.ec[k] = lane_c[l];
+        }
+      }
+      k0 = k1;
     }
+    while (p < to) finish();
     closing.flush(to);
     max_overlap = max_ov;
+  }
+
+  template <class U>
+  [[gnu::always_inline]] static void add_contact(const terms::PairCtx& c, terms::Pair& e,
+                                                 terms::PairOut& o) {
+    if constexpr (terms::contact_term<U>()) U::template add<kTorque>(c, e, o);
+  }
+  template <class U>
+  [[gnu::always_inline]] static void add_beyond_contact(const terms::PairCtx& c,
+                                                        terms::PairLanes& l) {
+    if constexpr (!terms::contact_term<U>()) terms::add_over_lanes<U, kTorque>(c, l);
   }
 };
 

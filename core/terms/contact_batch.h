@@ -15,12 +15,7 @@
 #include "core/laws/contact.h"
 #include "core/model/model.h"
 #include "core/step/state.h"
-
-#if defined(__clang__)
-#define MAGFILT_VECTOR_CLONES
-#else
-#define MAGFILT_VECTOR_CLONES [[gnu::target_clones("avx512f", "avx2", "default")]]
-#endif
+#include "core/terms/pair_lanes.h"
 
 namespace magfilt::terms {
 
@@ -75,33 +70,71 @@ struct ContactBatch {
         }
         continue;
       }
-      k[c] = e;
-      p[c] = row;
-      q[c] = qe;
-      dx[c] = ex, dy[c] = ey, dz[c] = ez, r2[c] = e2;
-      ai[c] = a_i, aj[c] = a_j, mi[c] = sv.mass[row], mj[c] = sv.mass[qe];
-      const Vec3 &vi = sv.v[row], &vj = sv.v[qe];
-      vx[c] = vi.x() - vj.x(), vy[c] = vi.y() - vj.y(), vz[c] = vi.z() - vj.z();
-      if constexpr (kRot) {
-        const Vec3 &wi = sv.w[row], &wj = sv.w[qe];
-        wx[c] = a_i * wi.x() + a_j * wj.x();
-        wy[c] = a_i * wi.y() + a_j * wj.y();
-        wz[c] = a_i * wi.z() + a_j * wj.z();
-      }
-      if constexpr (kTangential) {
-        const Vec3& h = L.hist[e];
-        xix[c] = h.x(), xiy[c] = h.y(), xiz[c] = h.z();
-      }
+      take<kRot, kTangential>(c, e, row, qe, ex, ey, ez, e2, a_i, a_j, sv, L);
       ++c;
     }
     count = c, cursor = 0, k_end = e;
+    evaluate<kRot, kTangential>(m, dt);
+  }
+
+  // the same for the entries of a run in lanes (terms/pair_lanes.h), whose geometry the
+  // lanes hold: the lanes after the kCap-th contact are left to the next run (l.n shrinks)
+  template <bool kRot, bool kTangential>
+  void fill(const Model& m, const SlotView& sv, PairList& L, PairLanes& l, double dt, bool commit) {
+    int c = 0;
+    int i = 0;
+    for (; i < l.n && c < kCap; ++i) {
+      const int e = l.k0 + i;
+      const double rc = l.ai[i] + l.aj[i];
+      if (l.r2[i] >= rc * rc) {
+        if constexpr (kTangential) {
+          Vec3& h = L.hist[e];
+          if (commit && (h.x() != 0 || h.y() != 0 || h.z() != 0)) h.setZero();
+        }
+        continue;
+      }
+      take<kRot, kTangential>(c, e, l.p[i], l.q[i], l.dx[i], l.dy[i], l.dz[i], l.r2[i], l.ai[i],
+                              l.aj[i], sv, L);
+      ++c;
+    }
+    l.n = i;
+    count = c, cursor = 0, k_end = l.k0 + i;
+    evaluate<kRot, kTangential>(m, dt);
+  }
+
+ private:
+  // entry e (row slot `row`, partner qe, r_ij, |r_ij|^2, the radii) as contact c
+  template <bool kRot, bool kTangential>
+  [[gnu::always_inline]] void take(int c, int e, int row, int qe, double ex, double ey, double ez,
+                                   double e2, double a_i, double a_j, const SlotView& sv,
+                                   const PairList& L) {
+    k[c] = e;
+    p[c] = row;
+    q[c] = qe;
+    dx[c] = ex, dy[c] = ey, dz[c] = ez, r2[c] = e2;
+    ai[c] = a_i, aj[c] = a_j, mi[c] = sv.mass[row], mj[c] = sv.mass[qe];
+    const Vec3 &vi = sv.v[row], &vj = sv.v[qe];
+    vx[c] = vi.x() - vj.x(), vy[c] = vi.y() - vj.y(), vz[c] = vi.z() - vj.z();
+    if constexpr (kRot) {
+      const Vec3 &wi = sv.w[row], &wj = sv.w[qe];
+      wx[c] = a_i * wi.x() + a_j * wj.x();
+      wy[c] = a_i * wi.y() + a_j * wj.y();
+      wz[c] = a_i * wi.z() + a_j * wj.z();
+    }
+    if constexpr (kTangential) {
+      const Vec3& h = L.hist[e];
+      xix[c] = h.x(), xiy[c] = h.y(), xiz[c] = h.z();
+    }
+  }
+
+  template <bool kRot, bool kTangential>
+  void evaluate(const Model& m, double dt) {
     if (m.contact.hertz_material)
       evaluate<kRot, kTangential, true>(m.contact, dt);
     else
       evaluate<kRot, kTangential, false>(m.contact, dt);
   }
 
- private:
   // with 4-wide vectors where the processor has them (chosen at load time; gcc: clang
   // has no clones of templates); IEEE arithmetic without fused multiply-adds either
   // way, so both give the same bits

@@ -13,6 +13,7 @@ namespace magfilt::terms {
 
 struct ContactNormal {
   static constexpr const char* kName = "hertz_normal";
+  static constexpr bool kContact = true;  // acts on touching entries only (pair_term.h)
   static constexpr const char* kSource = "paper eq. 9-11; damping from restitution (Tsuji model)";
   static constexpr bool kAlways = true;
   static bool active(const Model&) { return true; }

@@ -12,6 +12,7 @@ namespace magfilt::terms {
 
 struct ContactTangential {
   static constexpr const char* kName = "tangential_coulomb";
+  static constexpr bool kContact = true;  // acts on touching entries only (pair_term.h)
   static constexpr const char* kSource = "paper eq. 12-16 (eq. 13 units corrected)";
   static bool active(const Model& m) { return m.on.tangential; }
   static double cutoff_gap(const Model&) { return 0; }

@@ -11,11 +11,17 @@
 //   cutoff_error(model)       the largest pair's force at that gap over f_ref
 //   dfdr(model, a, r)         dF/dr of two equal spheres of radius a [N/m] (time scales)
 //   add<kRot>(ctx, pair, out) the force of one list entry on the row particle
+//   kContact                  (optional, true) the term acts on touching entries only: it
+//                             reads the contact batch (terms/contact_batch.h). the other
+//                             terms act across a gap and see every entry, in lanes
+//                             (terms/pair_lanes.h: add_lanes<kRot>(ctx, lanes) if the term
+//                             has it, else add() lane by lane)
 // and its parameters in the model. the pair loop walks the half near list once per pair
 // (Newton's third law): a term returns the force on i, the loop applies -F to j.
 #pragma once
 
 #include <cmath>
+#include <tuple>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -46,6 +52,22 @@ struct PairOut {
 };
 
 struct ContactBatch;  // terms/contact_batch.h
+
+// whether term T acts on touching entries only (kContact above)
+template <class T>
+constexpr bool contact_term() {
+  if constexpr (requires { T::kContact; }) return T::kContact;
+  return false;
+}
+// whether the terms of Tuple that act on contact only all come before the others
+template <class Tuple>
+constexpr bool contacts_first() {
+  return []<class... T>(std::tuple<T...>*) {
+    bool beyond = false, ok = true;
+    ((ok = ok && !(beyond && contact_term<T>()), beyond = beyond || !contact_term<T>()), ...);
+    return ok;
+  }(static_cast<Tuple*>(nullptr));
+}
 
 // context of the loop: the model, the particles by slot (with their moments), the step,
 // and the contacts evaluated ahead of the entries (ContactNormal, ContactTangential read

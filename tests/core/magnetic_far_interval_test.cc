@@ -24,6 +24,7 @@
 #include "core/step/force_stage.h"
 #include "core/step/neighbor.h"
 #include "core/step/step.h"
+#include "core/terms/lists.h"
 
 namespace magfilt {
 namespace {
@@ -158,6 +159,59 @@ TEST(FarInterval, FarPassEqualsTheDirectSumOverEveryPairImage) {
   }
   ASSERT_GT(scale, 0);
   EXPECT_LT(worst, 1e-12 * scale + 1e-30);
+}
+
+// the near part (in the pair loop's lanes, core/terms/pair_lanes.h) plus the held far part
+// equal the direct sum over every pair image within the cut-off, on the suspension before
+// any contact: equal beads (one prefactor), a size distribution (a prefactor per pair),
+// the mutual moments (the general law), and every pair near (k = 1)
+TEST(FarInterval, NearAndFarPartsEqualTheDirectSumOverEveryPairImage) {
+  const char* variants[] = {"", R"({"dipole_far_every": 1})",
+                            R"({"particles": {"distribution": "NORMAL", "diameter_sigma_m": 1e-7,
+                        "diameter_max_m": 1.4e-6}, "domain": {"lx_m": 6e-6, "ly_m": 6e-6}})",
+                            R"({"magnetic": {"moment_model": "MUTUAL"}})"};
+  for (const char* extra : variants) {
+    SCOPED_TRACE(extra);
+    v1::Scene sc = fig6();
+    if (extra[0] == '{' && std::string(extra).find("dipole_far_every") != std::string::npos) {
+      sc = fig6(extra);
+    } else if (extra[0] == '{') {
+      v1::Scene more;
+      ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(extra, &more).ok());
+      sc.MergeFrom(more);
+    }
+    const Model m = compile(sc);
+    State s = make_state(m);
+    initialize(m, s);
+    compute_forces(m, s, m.dt, false);
+    const double rc = m.dipole_cutoff;
+    double worst = 0, scale = 0;
+    int checked = 0;
+    for (int i = 0; i < m.n; ++i) {
+      const double a = s.props.radius[i], z = s.x[i].z();
+      if (z < a || z > s.flow.liquid_height - a) continue;  // a wall's contact
+      Vec3 want = Vec3::Zero();
+      for (int j = 0; j < m.n; ++j)
+        for (int sx = -2; sx <= 2; ++sx)
+          for (int sy = -2; sy <= 2; ++sy) {
+            if (i == j && sx == 0 && sy == 0) continue;
+            const Vec3 d = s.x[i] - s.x[j] - Vec3(sx * m.lx, sy * m.ly, 0);
+            ASSERT_GE(d.norm(), s.props.radius[i] + s.props.radius[j]);  // no contact
+            if (d.norm() < rc) want += laws::dipole_force(s.m[i], s.m[j], d);
+          }
+      // what the pair loop and the held far part added to the body terms
+      Vec3 body = Vec3::Zero();
+      terms::for_each_term<terms::BodyTerms>([&]<class T>() {
+        if (T::active(m)) body += T::force(m, s, i);
+      });
+      worst = std::max(worst, (s.f[i] - body - want).norm());
+      scale = std::max(scale, want.norm());
+      ++checked;
+    }
+    ASSERT_GT(checked, m.n / 2);
+    ASSERT_GT(scale, 0);
+    EXPECT_LT(worst, 1e-12 * scale);
+  }
 }
 
 TEST(FarInterval, NoFarPairMovesFasterThanTheBoundSpeedInARun) {
