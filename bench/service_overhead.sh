@@ -30,6 +30,12 @@
 # the cores are swapped every round, so a difference between the two cores cancels in
 # the median of an even number of rounds.
 #
+# --same-core runs the two sides of a round at the same time on one core (core r % 2),
+# sharing it: this virtual machine's cores change speed by up to 1.4x, each on its own and
+# within minutes, so two runs on two cores, or one after the other, differ by that much;
+# two runs sharing one core see the same speed at every moment. Their cpu times compare
+# then (the wall times do not: each side waits while the other runs).
+#
 # --instructions adds one run of each side under valgrind (callgrind, no cache
 # simulation): instructions executed, which the machine's load does not change (this
 # virtual machine has no hardware counters: perf stat -e instructions is "not
@@ -37,14 +43,15 @@
 # valgrind), the daemon's whole life (start, one job, stop) beside its worker thread.
 #
 # usage: bench/service_overhead.sh [BUILD_DIR] [ROUNDS] [SCENE] [--together]
-#                                  [--instructions [INSTR_SCENE]]
+#                                  [--same-core] [--instructions [INSTR_SCENE]]
 #        (default: build 9 bench/service_overhead.json)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-args=() together="" instr="" instr_scene=$here/scenes/quickstart.json
+args=() together="" same_core="" instr="" instr_scene=$here/scenes/quickstart.json
 while (($#)); do
   case $1 in
     --together) together=1 ;;
+    --same-core) together=1 same_core=1 ;;
     --instructions)
       instr=1
       if (($# > 1)) && [[ $2 != --* ]]; then instr_scene=$2; shift; fi ;;
@@ -91,8 +98,12 @@ json_field() { python3 -c "import json,sys;d=json.load(sys.stdin);r=d.get('resul
 
 echo "# magfilt $(git -C "$here" rev-parse --short HEAD 2> /dev/null || echo '?'), $(date -u '+%Y-%m-%d %H:%M UTC'), $(nproc) cores"
 echo "# scene $scene"
-echo "# reproduce: bench/service_overhead.sh ${args[*]:-build 9}${together:+ --together}${instr:+ --instructions $instr_scene}"
-if [[ -n $together ]]; then echo "# rounds: the two sides at once, each pinned to one core, the cores swapped every round"; else echo "# rounds: alternating, sim first in odd rounds"; fi
+mode=${same_core:+--same-core}
+[[ -n $same_core ]] || mode=${together:+--together}
+echo "# reproduce: bench/service_overhead.sh ${args[*]:-build 9}${mode:+ $mode}${instr:+ --instructions $instr_scene}"
+if [[ -n $same_core ]]; then echo "# rounds: the two sides at once, sharing one core (core r % 2): compare their cpu"
+elif [[ -n $together ]]; then echo "# rounds: the two sides at once, each pinned to one core, the cores swapped every round"
+else echo "# rounds: alternating, sim first in odd rounds"; fi
 start_daemon "$work/bench.db"
 echo "| round | load (1 min) | sim cpu s | daemon cpu s (worker) | cpu daemon/sim | sim run s | daemon run s | run daemon/sim | sim process s | daemon submit-to-result s | total daemon/sim | sim start+output s | daemon submit s | daemon store s | daemon created-to-stored s |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
@@ -131,6 +142,7 @@ print(t('end_time') - t('create_time'))")
   if [[ -n $together ]]; then
     # the sim on core r % 2, the daemon (all its threads) and its clients on the other
     sim_core=$((r % 2)) d_core=$(((r + 1) % 2))
+    [[ -z $same_core ]] || d_core=$sim_core
     sim_pin=(taskset -c "$sim_core")
     taskset -a -p -c "$d_core" "$daemon" > /dev/null
     cli=(taskset -c "$d_core" "${cli_base[@]}")

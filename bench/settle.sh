@@ -4,10 +4,20 @@
 # prints particle-steps/s of both codes (cpu time user + sys of the whole process, and the
 # codes' own loop wall times), their ratio, and both settled porosities (bench/
 # settle_porosity.py): they must agree within 0.01, or the comparison is void.
-# usage: bench/settle.sh [BUILD_DIR] [ROUNDS] [N...]     (default: build 3 2000 8000 32000)
+# --same-core runs the two codes of a round at the same time on one core (core r % 2),
+# sharing it: this virtual machine's cores change speed by up to 1.4x, each on its own and
+# within minutes, which scatters the ratio of two runs one after the other by as much; two
+# runs sharing one core see the same speed at every moment. their cpu times compare then
+# (the loop wall times do not: each code waits while the other runs).
+# usage: bench/settle.sh [BUILD_DIR] [ROUNDS] [N...] [--same-core]
+#        (default: build 3 2000 8000 32000)
 # needs: the Debian package liggghts (deploy/liggghts.sh installs it)
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
+same_core=""
+pos=()
+for a in "$@"; do if [[ $a == --same-core ]]; then same_core=1; else pos+=("$a"); fi; done
+set -- ${pos[@]+"${pos[@]}"}
 build=${1:-build}
 rounds=${2:-3}
 shift $(( $# >= 2 ? 2 : $# )) || true
@@ -19,7 +29,8 @@ command -v liggghts >/dev/null || { echo "settle.sh: liggghts not installed (dep
 steps=$(python3 -c "import json;print(json.load(open('$here/settle.json'))['bench']['steps'])")
 work=$(mktemp -d /tmp/magfilt-settle.XXXXXX)
 echo "# magfilt $(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo '?') against LIGGGHTS $(dpkg-query -W -f '${Version}' liggghts 2>/dev/null); $steps steps; work dir $work"
-echo "# reproduce: bench/settle.sh $build $rounds ${sizes[*]}"
+echo "# reproduce: bench/settle.sh $build $rounds ${sizes[*]}${same_core:+ --same-core}"
+[[ -z $same_core ]] || echo "# rounds: both codes at once, sharing one core (core r % 2): compare their cpu"
 median() { sort -g | awk '{a[NR]=$1} END {print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2)}'; }
 cpu_of() { awk '{print $1 + $2}' "$1"; }
 summary=()
@@ -31,14 +42,20 @@ for n in "${sizes[@]}"; do
   echo "|---|---|---|---|---|---|---|---|---|"
   : > "$dir/ratios"
   for ((r = 1; r <= rounds; r++)); do
+    pin=()
+    [[ -z $same_core ]] || pin=(taskset -c $((r % 2)))
     run_m() {
-      /usr/bin/time -f "%U %S" -o "$dir/m.time" "$sim" "$dir/scene.json" --out "$dir/m" > "$dir/m.log" 2>&1
+      ${pin[@]+"${pin[@]}"} /usr/bin/time -f "%U %S" -o "$dir/m.time" "$sim" "$dir/scene.json" --out "$dir/m" > "$dir/m.log" 2>&1
     }
     run_l() {
-      (cd "$dir" && /usr/bin/time -f "%U %S" -o "$dir/l.time" liggghts -in settle.in -log none > "$dir/l.log" 2>&1)
+      (cd "$dir" && ${pin[@]+"${pin[@]}"} /usr/bin/time -f "%U %S" -o "$dir/l.time" liggghts -in settle.in -log none > "$dir/l.log" 2>&1)
     }
     load=$(cut -d' ' -f1 /proc/loadavg)
-    if ((r % 2)); then run_m; run_l; else run_l; run_m; fi
+    if [[ -n $same_core ]]; then
+      run_m & pm_=$!
+      run_l
+      wait "$pm_"
+    elif ((r % 2)); then run_m; run_l; else run_l; run_m; fi
     cm=$(cpu_of "$dir/m.time") cl=$(cpu_of "$dir/l.time")
     wm=$(python3 -c "import json;print(json.load(open('$dir/m/result.json'))['wall_time_s'])")
     wl=$(grep -m1 -o 'Loop time of [0-9.e+-]*' "$dir/l.log" | awk '{print $4}')
