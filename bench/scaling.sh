@@ -11,8 +11,12 @@
 # particle-step. the state stored in cell order and by id (identical results, checked).
 # the mean coordination number of the end state (contacts per particle) is printed
 # beside, to show the sizes measured the same state. peak RSS (spatial) of the K-step run.
+# the sizes run in P passes (the order reversed every other pass; by id in the first
+# only): this virtual machine's cores change speed by up to 1.4x within minutes, so the
+# spread of one pass (its largest over its smallest cost) compares sizes measured minutes
+# apart, not hours; the summary gives each size's median and the median spread of a pass.
 # usage: bench/scaling.sh [BUILD_DIR] [N...]      (default: build 1000 10000 100000 1000000)
-#        K=STEPS bench/scaling.sh ...              (default K=1000)
+#        K=STEPS P=PASSES bench/scaling.sh ...     (default K=1000, P=3)
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-build}
@@ -22,12 +26,12 @@ sizes=("$@")
 sim=$(cd "$build" && pwd)/bin/magfilt-sim
 work=$(mktemp -d /tmp/magfilt-scaling.XXXXXX)
 echo "# magfilt $(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo '?'); work dir $work"
-echo "# reproduce: K=${K:-1000} bench/scaling.sh $build ${sizes[*]}"
-exec python3 - "$here/settle.json" "$sim" "$work" "${K:-1000}" "${sizes[@]}" <<'PY'
-import json, math, os, subprocess, sys
+echo "# reproduce: K=${K:-1000} P=${P:-3} bench/scaling.sh $build ${sizes[*]}"
+exec python3 - "$here/settle.json" "$sim" "$work" "${K:-1000}" "${P:-3}" "${sizes[@]}" <<'PY'
+import json, math, os, statistics, subprocess, sys
 
-settle, sim, work, k = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
-sizes = [int(a) for a in sys.argv[5:]]
+settle, sim, work, k, passes = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4]), int(sys.argv[5])
+sizes = [int(a) for a in sys.argv[6:]]
 
 
 def run(args, out):
@@ -71,9 +75,12 @@ def coordination(path, lx, ly):
     return 2.0 * touching / len(pts)
 
 
-print("| N | steps K | rounds R | compile + placement cpu s | set-up cpu s (1 step) | cpu s (K + 1 steps), spatial / by id | us per particle-step, spatial / by id | contacts per particle at the end | peak RSS MB | bytes per particle | load (1 min) |")
-print("|---|---|---|---|---|---|---|---|---|---|---|")
-for n in sizes:
+print("| pass | N | steps K | rounds R | compile + placement cpu s | set-up cpu s (1 step) | cpu s (K + 1 steps), spatial / by id | us per particle-step, spatial / by id | contacts per particle at the end | peak RSS MB | bytes per particle | load (1 min) |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+cost = {n: [] for n in sizes}  # us per particle-step (spatial), one per pass
+rss_of = {}
+for ps in range(passes):
+  for n in (sizes if ps % 2 == 0 else sizes[::-1]):
     side = 20 * 1e-5 * (n / 2000) ** 0.5
     s = json.load(open(settle))
     s.pop("bench")
@@ -87,10 +94,11 @@ for n in sizes:
     load = open("/proc/loadavg").read().split()[0]
     rounds = max(1, math.ceil(2e7 / (n * k)))
     compile_cpu, _ = run([scene, "--explain"], os.path.join(work, "explain"))
-    one, many, rss = 0.0, {"SPATIAL": 0.0, "BY_ID": 0.0}, 0
+    orders = ["SPATIAL", "BY_ID"] if ps == 0 else ["SPATIAL"]
+    one, many, rss = 0.0, {o: 0.0 for o in orders}, 0
     for r in range(rounds):
         # alternating: the set-up and the K-step runs in turn, the order swapped each round
-        jobs = [("1", None), ("K", "SPATIAL"), ("K", "BY_ID")]
+        jobs = [("1", None)] + [("K", o) for o in orders]
         for what, order in (jobs if r % 2 == 0 else jobs[::-1]):
             if what == "1":
                 c, _ = run([scene, "--set", "stop.max_steps=1"], os.path.join(work, "o1"))
@@ -102,12 +110,31 @@ for n in sizes:
                 many[order] += c
                 if order == "SPATIAL":
                     rss = max(rss, m)
-    a = open(os.path.join(work, "okSPATIAL", "particles.csv")).read()
-    if a != open(os.path.join(work, "okBY_ID", "particles.csv")).read():
-        sys.exit("the two storage orders gave different particles: the comparison is void")
-    z = coordination(os.path.join(work, "okSPATIAL", "particles.csv"), side, side)
+    if ps == 0:
+        a = open(os.path.join(work, "okSPATIAL", "particles.csv")).read()
+        if a != open(os.path.join(work, "okBY_ID", "particles.csv")).read():
+            sys.exit("the two storage orders gave different particles: the comparison is void")
     us = {o: (many[o] - one) / (rounds * n * k) * 1e6 for o in many}
-    print("| %d | %d | %d | %.2f | %.3f | %.2f / %.2f | %.4f / %.4f | %.3f | %.0f | %.0f | %s |" % (
-        n, k, rounds, compile_cpu, one / rounds, many["SPATIAL"] / rounds, many["BY_ID"] / rounds,
-        us["SPATIAL"], us["BY_ID"], z, rss / 1024, rss * 1024 / n, load), flush=True)
+    cost[n].append(us["SPATIAL"])
+    # the first pass only, sizes ascending: a child's peak RSS includes this process's at
+    # its fork (Linux keeps the high-water mark across exec), and the coordination of a
+    # large N grows this process
+    if ps == 0:
+        rss_of[n] = rss
+        z = "%.3f" % coordination(os.path.join(work, "okSPATIAL", "particles.csv"), side, side)
+        mem = "%.0f | %.0f" % (rss / 1024, rss * 1024 / n)
+    else:
+        z, mem = "(pass 1)", "(pass 1) | (pass 1)"
+    print("| %d | %d | %d | %d | %.2f | %.3f | %s | %s | %s | %s | %s |" % (
+        ps + 1, n, k, rounds, compile_cpu, one / rounds,
+        " / ".join("%.2f" % (many[o] / rounds) for o in orders),
+        " / ".join("%.4f" % us[o] for o in orders), z, mem, load), flush=True)
+spread = [max(cost[n][p] for n in sizes) / min(cost[n][p] for n in sizes) for p in range(passes)]
+print("# per size, median over %d passes: " % passes + ", ".join(
+    "%d: %.4f us (%s), %.0f B per particle" % (n, statistics.median(cost[n]),
+                                               " ".join("%.4f" % c for c in cost[n]),
+                                               rss_of[n] * 1024 / n) for n in sizes))
+print("# spread of a pass (largest / smallest cost): %s; median %.2fx; of the medians %.2fx" % (
+    " ".join("%.2f" % x for x in spread), statistics.median(spread),
+    max(statistics.median(cost[n]) for n in sizes) / min(statistics.median(cost[n]) for n in sizes)))
 PY

@@ -8,7 +8,10 @@
 # sharing it: this virtual machine's cores change speed by up to 1.4x, each on its own and
 # within minutes, which scatters the ratio of two runs one after the other by as much; two
 # runs sharing one core see the same speed at every moment. their cpu times compare then
-# (the loop wall times do not: each code waits while the other runs).
+# (the loop wall times do not: each code waits while the other runs). they also share the
+# core's caches and the L3 cache: where the two states do not fit together (measured from
+# N = 8000 on), the code that keeps its state in the cache between passes loses more
+# (magfilt, 10-17 %), so the alternating rounds are the fair comparison there.
 # usage: bench/settle.sh [BUILD_DIR] [ROUNDS] [N...] [--same-core]
 #        (default: build 3 2000 8000 32000)
 # needs: the Debian package liggghts (deploy/liggghts.sh installs it)
