@@ -53,24 +53,15 @@ struct ContactBatch {
     int c = 0;
     int e = k_first;
     for (; e < k_last && c < kCap; ++e) {
-      const int row = L.row[e], qe = L.j[e];
-      const Vec3& xi = sv.x[row];
-      const Vec3& xj = sv.x[qe];
-      const double ex = xi.x() - xj.x() - L.sx[e] * m.lx;
-      const double ey = xi.y() - xj.y() - L.sy[e] * m.ly;
-      const double ez = xi.z() - xj.z();
-      const double e2 = ex * ex + ey * ey + ez * ez;
+      const EntryGeometry g = entry_geometry(m, sv, L, e);
+      const int row = g.p, qe = g.q;
       const double a_i = sv.a[row], a_j = sv.a[qe];
       const double rc = a_i + a_j;
-      if (e2 >= rc * rc) {
-        if constexpr (kTangential) {
-          // an open entry's spring is mostly zero already: no store then
-          Vec3& h = L.hist[e];
-          if (commit && (h.x() != 0 || h.y() != 0 || h.z() != 0)) h.setZero();
-        }
+      if (g.r2 >= rc * rc) {
+        if constexpr (kTangential) drop_spring(L, e, commit);
         continue;
       }
-      take<kRot, kTangential>(c, e, row, qe, ex, ey, ez, e2, a_i, a_j, sv, L);
+      take<kRot, kTangential>(c, e, row, qe, g.dx, g.dy, g.dz, g.r2, a_i, a_j, sv, L);
       ++c;
     }
     count = c, cursor = 0, k_end = e;
@@ -87,10 +78,7 @@ struct ContactBatch {
       const int e = l.k0 + i;
       const double rc = l.ai[i] + l.aj[i];
       if (l.r2[i] >= rc * rc) {
-        if constexpr (kTangential) {
-          Vec3& h = L.hist[e];
-          if (commit && (h.x() != 0 || h.y() != 0 || h.z() != 0)) h.setZero();
-        }
+        if constexpr (kTangential) drop_spring(L, e, commit);
         continue;
       }
       take<kRot, kTangential>(c, e, l.p[i], l.q[i], l.dx[i], l.dy[i], l.dz[i], l.r2[i], l.ai[i],
@@ -103,6 +91,12 @@ struct ContactBatch {
   }
 
  private:
+  // an open entry's spring, dropped (commit); it is mostly zero already: no store then
+  [[gnu::always_inline]] static void drop_spring(PairList& L, int e, bool commit) {
+    Vec3& h = L.hist[e];
+    if (commit && (h.x() != 0 || h.y() != 0 || h.z() != 0)) h.setZero();
+  }
+
   // entry e (row slot `row`, partner qe, r_ij, |r_ij|^2, the radii) as contact c
   template <bool kRot, bool kTangential>
   [[gnu::always_inline]] void take(int c, int e, int row, int qe, double ex, double ey, double ez,

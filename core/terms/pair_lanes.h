@@ -22,6 +22,25 @@
 
 namespace magfilt::terms {
 
+// list entry k: its row and partner slots, r_ij = x_i - (x_j + shift) and |r_ij|^2, as
+// every pass over the near list takes them (the same bits in each)
+struct EntryGeometry {
+  int p, q;
+  double dx, dy, dz, r2;
+};
+[[gnu::always_inline]] inline EntryGeometry entry_geometry(const Model& m, const SlotView& sv,
+                                                           const PairList& L, int k) {
+  EntryGeometry g;
+  g.p = L.row[k], g.q = L.j[k];
+  const Vec3& xi = sv.x[g.p];
+  const Vec3& xj = sv.x[g.q];
+  g.dx = xi.x() - xj.x() - L.sx[k] * m.lx;
+  g.dy = xi.y() - xj.y() - L.sy[k] * m.ly;
+  g.dz = xi.z() - xj.z();
+  g.r2 = g.dx * g.dx + g.dy * g.dy + g.dz * g.dz;
+  return g;
+}
+
 struct PairLanes {
   static constexpr int kCap = 64;    // entries of a run (~7 KB: the run stays in L1)
   int n = 0;                         // lanes in use
@@ -37,17 +56,10 @@ struct PairLanes {
     k0 = k_begin;
     n = k_end - k_begin;
     for (int l = 0; l < n; ++l) {
-      const int k = k_begin + l;
-      const int pi = L.row[k], qj = L.j[k];
-      const Vec3& xi = sv.x[pi];
-      const Vec3& xj = sv.x[qj];
-      const double ex = xi.x() - xj.x() - L.sx[k] * m.lx;
-      const double ey = xi.y() - xj.y() - L.sy[k] * m.ly;
-      const double ez = xi.z() - xj.z();
-      p[l] = pi, q[l] = qj;
-      dx[l] = ex, dy[l] = ey, dz[l] = ez;
-      r2[l] = ex * ex + ey * ey + ez * ez;
-      ai[l] = sv.a[pi], aj[l] = sv.a[qj];
+      const EntryGeometry g = entry_geometry(m, sv, L, k_begin + l);
+      p[l] = g.p, q[l] = g.q;
+      dx[l] = g.dx, dy[l] = g.dy, dz[l] = g.dz, r2[l] = g.r2;
+      ai[l] = sv.a[g.p], aj[l] = sv.a[g.q];
       fx[l] = 0, fy[l] = 0, fz[l] = 0;
     }
     roots(r2, r, n);

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
 #include <string>
@@ -46,6 +47,25 @@ v1::Scene fig6(const std::string& numerics_extra = "") {
 // moment of the largest bead in the applied field [A m^2]
 double max_moment(const Model& m) {
   return m.rho_s * phys::sphere_volume(m.d_max) * m.mag.specific_m_bound;
+}
+
+// the dipole force on i summed over every pair image (j, shift) with lo <= r < hi, and
+// the smallest surface gap of those images (min_gap)
+Vec3 direct_dipole_sum(const Model& m, const State& s, int i, double lo, double hi,
+                       double* min_gap = nullptr) {
+  Vec3 sum = Vec3::Zero();
+  double gap = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < m.n; ++j)
+    for (int sx = -2; sx <= 2; ++sx)
+      for (int sy = -2; sy <= 2; ++sy) {
+        if (i == j && sx == 0 && sy == 0) continue;
+        const Vec3 d = s.x[i] - s.x[j] - Vec3(sx * m.lx, sy * m.ly, 0);
+        const double r = d.norm();
+        gap = std::min(gap, r - s.props.radius[i] - s.props.radius[j]);
+        if (r >= lo && r < hi) sum += laws::dipole_force(s.m[i], s.m[j], d);
+      }
+  if (min_gap) *min_gap = gap;
+  return sum;
 }
 
 Vec3 random_unit(std::mt19937_64& g) {
@@ -145,15 +165,7 @@ TEST(FarInterval, FarPassEqualsTheDirectSumOverEveryPairImage) {
   const double rs = m.dipole_split, rc = m.dipole_cutoff;
   double worst = 0, scale = 0;
   for (int i = 0; i < m.n; ++i) {
-    Vec3 want = Vec3::Zero();
-    for (int j = 0; j < m.n; ++j)
-      for (int sx = -2; sx <= 2; ++sx)
-        for (int sy = -2; sy <= 2; ++sy) {
-          if (i == j && sx == 0 && sy == 0) continue;
-          const Vec3 d = s.x[i] - s.x[j] - Vec3(sx * m.lx, sy * m.ly, 0);
-          const double r = d.norm();
-          if (r >= rs && r < rc) want += laws::dipole_force(s.m[i], s.m[j], d);
-        }
+    const Vec3 want = direct_dipole_sum(m, s, i, rs, rc);
     worst = std::max(worst, (s.f_far[i] - want).norm());
     scale = std::max(scale, want.norm());
   }
@@ -166,39 +178,36 @@ TEST(FarInterval, FarPassEqualsTheDirectSumOverEveryPairImage) {
 // any contact: equal beads (one prefactor), a size distribution (a prefactor per pair),
 // the mutual moments (the general law), and every pair near (k = 1)
 TEST(FarInterval, NearAndFarPartsEqualTheDirectSumOverEveryPairImage) {
-  const char* variants[] = {"", R"({"dipole_far_every": 1})",
-                            R"({"particles": {"distribution": "NORMAL", "diameter_sigma_m": 1e-7,
-                        "diameter_max_m": 1.4e-6}, "domain": {"lx_m": 6e-6, "ly_m": 6e-6}})",
-                            R"({"magnetic": {"moment_model": "MUTUAL"}})"};
-  for (const char* extra : variants) {
-    SCOPED_TRACE(extra);
-    v1::Scene sc = fig6();
-    if (extra[0] == '{' && std::string(extra).find("dipole_far_every") != std::string::npos) {
-      sc = fig6(extra);
-    } else if (extra[0] == '{') {
+  struct Variant {
+    const char* numerics;
+    const char* scene;
+  };
+  const Variant variants[] = {
+      {"", ""},
+      {R"({"dipole_far_every": 1})", ""},
+      {"", R"({"particles": {"distribution": "NORMAL", "diameter_sigma_m": 1e-7,
+                             "diameter_max_m": 1.4e-6}, "domain": {"lx_m": 6e-6, "ly_m": 6e-6}})"},
+      {"", R"({"magnetic": {"moment_model": "MUTUAL"}})"}};
+  for (const Variant& v : variants) {
+    SCOPED_TRACE(std::string(v.numerics) + v.scene);
+    v1::Scene sc = fig6(v.numerics);
+    if (v.scene[0] != 0) {
       v1::Scene more;
-      ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(extra, &more).ok());
+      ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(v.scene, &more).ok());
       sc.MergeFrom(more);
     }
     const Model m = compile(sc);
     State s = make_state(m);
     initialize(m, s);
     compute_forces(m, s, m.dt, false);
-    const double rc = m.dipole_cutoff;
     double worst = 0, scale = 0;
     int checked = 0;
     for (int i = 0; i < m.n; ++i) {
       const double a = s.props.radius[i], z = s.x[i].z();
       if (z < a || z > s.flow.liquid_height - a) continue;  // a wall's contact
-      Vec3 want = Vec3::Zero();
-      for (int j = 0; j < m.n; ++j)
-        for (int sx = -2; sx <= 2; ++sx)
-          for (int sy = -2; sy <= 2; ++sy) {
-            if (i == j && sx == 0 && sy == 0) continue;
-            const Vec3 d = s.x[i] - s.x[j] - Vec3(sx * m.lx, sy * m.ly, 0);
-            ASSERT_GE(d.norm(), s.props.radius[i] + s.props.radius[j]);  // no contact
-            if (d.norm() < rc) want += laws::dipole_force(s.m[i], s.m[j], d);
-          }
+      double gap = 0;
+      const Vec3 want = direct_dipole_sum(m, s, i, 0, m.dipole_cutoff, &gap);
+      ASSERT_GE(gap, 0);  // no contact: the pair forces are the dipoles' alone
       // what the pair loop and the held far part added to the body terms
       Vec3 body = Vec3::Zero();
       terms::for_each_term<terms::BodyTerms>([&]<class T>() {
