@@ -20,6 +20,8 @@
 #           result and particles), the job's span inside the daemon (create_time to
 #           end_time: queue, run, final analysis, store) and the rest, the clients'
 #           processes (submit, watch) and the result reaching the watcher
+#   result  the accuracy beside the speed: the daemon's stored result against magfilt-sim's
+#           result.json, every field but the timings (identical, or how many differ)
 # The job is submitted with --recompute: the daemon's result cache would otherwise copy
 # the first round's result.
 #
@@ -105,9 +107,10 @@ if [[ -n $same_core ]]; then echo "# rounds: the two sides at once, sharing one 
 elif [[ -n $together ]]; then echo "# rounds: the two sides at once, each pinned to one core, the cores swapped every round"
 else echo "# rounds: alternating, sim first in odd rounds"; fi
 start_daemon "$work/bench.db"
-echo "| round | load (1 min) | sim cpu s | daemon cpu s (worker) | cpu daemon/sim | sim run s | daemon run s | run daemon/sim | sim process s | daemon submit-to-result s | total daemon/sim | sim start+output s | daemon submit s | daemon store s | daemon created-to-stored s |"
-echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+echo "| round | load (1 min) | sim cpu s | daemon cpu s (worker) | cpu daemon/sim | sim run s | daemon run s | run daemon/sim | sim process s | daemon submit-to-result s | total daemon/sim | sim start+output s | daemon submit s | daemon store s | daemon created-to-stored s | result daemon = sim |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 : > "$work/rounds"
+: > "$work/same"
 for ((r = 1; r <= rounds; r++)); do
   sim_run() {  # into $work/sim.out (it may run in the background)
     local t0; t0=$(now)
@@ -125,17 +128,18 @@ for ((r = 1; r <= rounds; r++)); do
     d_submit=$(echo "$t1 - $t0" | bc -l)
     d_cpu=$(echo "$(proc_cpu) - $c0" | bc -l)
     d_worker=$(echo "$(worker_cpu) - $w0" | bc -l)
-    d_run_s=$("${cli[@]}" show "$id" --json | json_field wall_time_s wallTimeS)
+    "${cli[@]}" show "$id" --json > "$work/d_show.json"
+    d_run_s=$(json_field wall_time_s wallTimeS < "$work/d_show.json")
     # the worker's store writes beside the run (job_runner.cc's line at the job's end)
     d_store=$(grep "job $id: the worker beside the run" "$work/daemon.log" |
       grep -oE "stored in [0-9.]+ s" | awk '{s += $3} END {print s + 0}')
     # the job's span inside the daemon: created (submission committed) to its result stored
-    d_span=$("${cli[@]}" show "$id" --json | python3 -c "
+    d_span=$(python3 -c "
 import json, sys
 from datetime import datetime
 d = json.load(sys.stdin)
 t = lambda k: datetime.fromisoformat(d[k].replace('Z', '+00:00')).timestamp()
-print(t('end_time') - t('create_time'))")
+print(t('end_time') - t('create_time'))" < "$work/d_show.json")
     d_overhead_line=$(grep "job $id: the worker beside the run" "$work/daemon.log" | sed 's/.*the worker/the worker/')
   }
   load=$(cut -d' ' -f1 /proc/loadavg)
@@ -151,14 +155,36 @@ print(t('end_time') - t('create_time'))")
     wait "$sim_pid"
   elif ((r % 2)); then sim_run; daemon_run; else daemon_run; sim_run; fi
   read -r sim_total sim_cpu sim_run_s < "$work/sim.out"
-  printf "| %d | %s | %.2f | %.2f (%.2f) | %.4f | %.3f | %.3f | %.4f | %.3f | %.3f | %.4f | %.3f | %.3f | %.4f | %.3f |\n" \
+  # the accuracy beside the speed: the daemon's stored result against magfilt-sim's, every
+  # field but the timings (the same scene and code: identical to the bit)
+  same=$(python3 - "$work/d_show.json" "$work/sim/result.json" << 'PY'
+import json, re, sys
+key = lambda k: re.sub(r"_", "", k).lower()
+timing = {"walltimes", "particlestepspers", "metrics"}
+def flat(x, p=""):
+    if isinstance(x, dict):
+        for k, v in x.items():
+            if key(k) not in timing: yield from flat(v, p + "/" + key(k))
+    elif isinstance(x, list):
+        for i, v in enumerate(x): yield from flat(v, f"{p}/{i}")
+    else:
+        yield p, x
+d = json.load(open(sys.argv[1])); d = d.get("result", d)
+a, b = dict(flat(d)), dict(flat(json.load(open(sys.argv[2]))))
+diff = [k for k in b if k in a and a[k] != b[k]]
+print("identical" if not diff and len(a.keys() & b.keys()) > 10 else f"{len(diff)}-fields-differ")
+PY
+)
+  printf "| %d | %s | %.2f | %.2f (%.2f) | %.4f | %.3f | %.3f | %.4f | %.3f | %.3f | %.4f | %.3f | %.3f | %.4f | %.3f | %s |\n" \
     "$r" "$load" "$sim_cpu" "$d_cpu" "$d_worker" "$(echo "$d_cpu / $sim_cpu" | bc -l)" \
     "$sim_run_s" "$d_run_s" "$(echo "$d_run_s / $sim_run_s" | bc -l)" "$sim_total" "$d_total" \
     "$(echo "$d_total / $sim_total" | bc -l)" "$(echo "$sim_total - $sim_run_s" | bc -l)" \
-    "$d_submit" "${d_store:-0}" "$d_span"
+    "$d_submit" "${d_store:-0}" "$d_span" "$same"
+  echo "$same" >> "$work/same"
   echo "$load $sim_cpu $d_cpu $d_worker $sim_run_s $d_run_s $sim_total $d_total $d_submit ${d_store:-0} $d_span" >> "$work/rounds"
 done
 echo "# last daemon job: $d_overhead_line"
+echo "# results (every field but the timings): identical in $(grep -c '^identical$' "$work/same") of $rounds rounds"
 python3 - "$work/rounds" << 'EOF'
 import math, sys
 rows = [list(map(float, l.split())) for l in open(sys.argv[1])]
