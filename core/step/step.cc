@@ -8,8 +8,8 @@
 namespace magfilt {
 
 // summed by particle id (the same bits in any storage order). on the pool the terms are
-// computed by chunks of storage indices, written to their id's place and summed here in
-// id order (the same bits for any thread count)
+// computed by chunks of storage indices, kept by storage index and summed here in id order
+// (the same bits for any thread count)
 double kinetic_energy(const Model& m, State& s, ThreadPool* pool) {
   // the terms of particle id, stored at index i
   auto translation = [&](int id, int i) { return 0.5 * m.mass[id] * s.v[i].squaredNorm(); };
@@ -21,16 +21,18 @@ double kinetic_energy(const Model& m, State& s, ThreadPool* pool) {
       for (int id = 0; id < m.n; ++id) e += rotation(id, s.index_of[id]);
     return e;
   }
-  // the terms by storage index (each thread reads the particles of its own share, in
-  // memory order), written to their id's place
+  // the terms by storage index (each thread reads and writes the particles of its own
+  // share, in memory order: no cache line written by two threads), summed by id
   std::vector<double>& t = s.energy_terms;
   t.resize(static_cast<size_t>(m.on.rotation ? 2 : 1) * m.n);
   for_particles(pool, m.n, [&](int begin, int end) {
-    for (int i = begin; i < end; ++i) t[s.id[i]] = translation(s.id[i], i);
+    for (int i = begin; i < end; ++i) t[i] = translation(s.id[i], i);
     if (m.on.rotation)
-      for (int i = begin; i < end; ++i) t[m.n + s.id[i]] = rotation(s.id[i], i);
+      for (int i = begin; i < end; ++i) t[m.n + i] = rotation(s.id[i], i);
   });
-  for (const double x : t) e += x;
+  for (int id = 0; id < m.n; ++id) e += t[s.index_of[id]];
+  if (m.on.rotation)
+    for (int id = 0; id < m.n; ++id) e += t[m.n + s.index_of[id]];
   return e;
 }
 
