@@ -6,8 +6,9 @@ SCENE=$2
 REPO=$3
 source "$(dirname "$0")/e2e_lib.sh"
 py=/usr/bin/python3
-$py -c "import grpc, grpc_tools" 2>/dev/null ||
-  fail "python3-grpcio / python3-grpc-tools missing (deploy/packages.txt; ./deploy/test.sh installs them)"
+# what the client imports (its stubs come from Debian's protoc and grpc_python_plugin)
+$py -c "import grpc, google.protobuf" 2>/dev/null ||
+  fail "python3-grpcio / python3-protobuf missing (deploy/packages.txt; ./deploy/test.sh installs them)"
 printf 'alice tok-alice-0123456789\nbob tok-bob-0123456789ab\n' >"$WORK/tokens"
 chmod 600 "$WORK/tokens"
 start_daemon 127.0.0.1:0 "$WORK/daemon.log" --auth-tokens "$WORK/tokens"
