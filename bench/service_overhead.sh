@@ -160,11 +160,12 @@ print(t('end_time') - t('create_time'))" < "$work/d_show.json")
   same=$(python3 - "$work/d_show.json" "$work/sim/result.json" << 'PY'
 import json, re, sys
 key = lambda k: re.sub(r"_", "", k).lower()
-timing = {"walltimes", "particlestepspers", "metrics"}
+# the timings: wall_time_s, particle_steps_per_s, the metrics' *_wall_s, the thread choice
+timing = lambda k: k in ("walltimes", "particlestepspers") or k.endswith("walls") or k.startswith("threads")
 def flat(x, p=""):
     if isinstance(x, dict):
         for k, v in x.items():
-            if key(k) not in timing: yield from flat(v, p + "/" + key(k))
+            if not timing(key(k)): yield from flat(v, p + "/" + key(k))
     elif isinstance(x, list):
         for i, v in enumerate(x): yield from flat(v, f"{p}/{i}")
     else:
