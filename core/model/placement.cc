@@ -78,6 +78,38 @@ std::vector<double> draw_diameters_to_volume(double volume, SizeLaw law, double 
   return out;
 }
 
+namespace {
+
+// the placement grid: each cell holds its first kHeld spheres in place (centre and radius,
+// one 128-byte run per cell), the rest by index in a spill list. a try reads its 27 cells'
+// runs, not a list header and then the positions of scattered indices: near the jamming
+// limit a sphere takes thousands of tries, and each waited on those loads.
+struct PlacementGrid {
+  static constexpr int kHeld = 4;
+  struct Held {
+    double x, y, z, r;
+  };
+  int nx = 1, ny = 1, nz = 1;
+  std::vector<int> count;
+  std::vector<Held> held;
+  std::vector<std::vector<int>> spill;  // per cell, sized at the first cell beyond kHeld
+
+  size_t index(int ix, int iy, int iz) const {
+    return (static_cast<size_t>(iz) * ny + iy) * nx + ix;
+  }
+  void add(size_t c, int i, const Vec3& p, double a) {
+    if (count[c] < kHeld) {
+      held[c * kHeld + count[c]] = {p.x(), p.y(), p.z(), a};
+    } else {
+      if (spill.empty()) spill.resize(count.size());
+      spill[c].push_back(i);
+    }
+    ++count[c];
+  }
+};
+
+}  // namespace
+
 bool place_random(const std::vector<double>& radius, double lx, double ly, double height, Rng& rng,
                   std::vector<Vec3>& x, std::string& why) {
   const int n = static_cast<int>(radius.size());
@@ -85,9 +117,13 @@ bool place_random(const std::vector<double>& radius, double lx, double ly, doubl
   if (n == 0) return true;
   const double rmax = *std::max_element(radius.begin(), radius.end());
   // cell grid of size >= 2 rmax for the overlap test
-  int nx = std::max(1, static_cast<int>(lx / (2 * rmax)));
-  int ny = std::max(1, static_cast<int>(ly / (2 * rmax)));
-  int nz = std::max(1, static_cast<int>(height / (2 * rmax)));
+  PlacementGrid g;
+  int& nx = g.nx;
+  int& ny = g.ny;
+  int& nz = g.nz;
+  nx = std::max(1, static_cast<int>(lx / (2 * rmax)));
+  ny = std::max(1, static_cast<int>(ly / (2 * rmax)));
+  nz = std::max(1, static_cast<int>(height / (2 * rmax)));
   // at most max(2^16, 8 n) cells: a tiny sphere in a large box would ask for 1e21. Wider
   // cells test the same neighbours (the placement does not depend on the grid).
   const double max_cells = std::max(double(1 << 16), 8.0 * n);
@@ -96,10 +132,8 @@ bool place_random(const std::vector<double>& radius, double lx, double ly, doubl
     widest = (widest + 1) / 2;
   }
   const double cx = lx / nx, cy = ly / ny, cz = height / nz;
-  std::vector<std::vector<int>> cells(static_cast<size_t>(nx) * ny * nz);
-  auto cell = [&](int ix, int iy, int iz) -> std::vector<int>& {
-    return cells[(static_cast<size_t>(iz) * ny + iy) * nx + ix];
-  };
+  g.count.assign(static_cast<size_t>(nx) * ny * nz, 0);
+  g.held.resize(g.count.size() * PlacementGrid::kHeld);
   // largest first: big spheres are hardest to fit
   std::vector<int> order(n);
   for (int i = 0; i < n; ++i) order[i] = i;
@@ -117,34 +151,46 @@ bool place_random(const std::vector<double>& radius, double lx, double ly, doubl
           "image)";
       return false;
     }
+    // whether a sphere at p overlaps the one at q of radius b (nearest periodic image)
+    auto hits = [&](const Vec3& p, const Vec3& q, double b) {
+      Vec3 d = p - q;
+      d.x() -= lx * std::round(d.x() / lx);
+      d.y() -= ly * std::round(d.y() / ly);
+      const double rr = a + b;
+      return d.squaredNorm() < rr * rr;
+    };
+    auto cell_hits = [&](const Vec3& p, size_t c) {
+      const int k = g.count[c];
+      const PlacementGrid::Held* h = &g.held[c * PlacementGrid::kHeld];
+      for (int e = 0; e < std::min(k, PlacementGrid::kHeld); ++e)
+        if (hits(p, Vec3(h[e].x, h[e].y, h[e].z), h[e].r)) return true;
+      if (k > PlacementGrid::kHeld)
+        for (int j : g.spill[c])
+          if (hits(p, x[j], radius[j])) return true;
+      return false;
+    };
     bool placed = false;
     for (int t = 0; t < max_tries && !placed; ++t) {
       const Vec3 p(lx * rng.uniform(), ly * rng.uniform(), a + (height - 2 * a) * rng.uniform());
       const int ix = std::min(nx - 1, static_cast<int>(p.x() / cx));
       const int iy = std::min(ny - 1, static_cast<int>(p.y() / cy));
       const int iz = std::min(nz - 1, static_cast<int>(p.z() / cz));
-      bool ok = true;
+      // the own cell first: the likeliest overlap ends the try soonest (any order gives the
+      // same answer)
+      bool ok = !cell_hits(p, g.index(ix, iy, iz));
       for (int dz = -1; dz <= 1 && ok; ++dz) {
         const int jz = iz + dz;
         if (jz < 0 || jz >= nz) continue;
         for (int dy = -1; dy <= 1 && ok; ++dy)
           for (int dx = -1; dx <= 1 && ok; ++dx) {
+            if (dx == 0 && dy == 0 && dz == 0) continue;
             const int jx = ((ix + dx) % nx + nx) % nx, jy = ((iy + dy) % ny + ny) % ny;
-            for (int j : cell(jx, jy, jz)) {
-              Vec3 d = p - x[j];
-              d.x() -= lx * std::round(d.x() / lx);
-              d.y() -= ly * std::round(d.y() / ly);
-              const double rr = a + radius[j];
-              if (d.squaredNorm() < rr * rr) {
-                ok = false;
-                break;
-              }
-            }
+            ok = !cell_hits(p, g.index(jx, jy, jz));
           }
       }
       if (ok) {
         x[i] = p;
-        cell(ix, iy, iz).push_back(i);
+        g.add(g.index(ix, iy, iz), i, p, a);
         placed = true;
       }
     }
