@@ -29,11 +29,58 @@ inline Canon canonical(int a, int b, int sx, int sy) {
   return {b, a, -sx, -sy, -1.0};
 }
 
+// a counting sort of the items of rows [0, rows) into `buckets` buckets, on the pool without
+// shared counters: the rows are cut into the pool's static parts (at most kMaxBucketParts),
+// each part counts its own items per bucket (cursor: parts x buckets ints), and fills its own
+// places. every bucket then holds part 0's items, then part 1's, ..., each in row order: the
+// order one thread gives, for any thread count. visit(part, begin, end, counting, put) calls
+// put(bucket, item) for each item of rows [begin, end) in order, the same in both passes
+// (counting: the first); place(e, item) stores an item at position e. offset: buckets + 1.
+// returns the number of parts.
+constexpr int kMaxBucketParts = 64;
+template <class Visit, class Place>
+int bucket_rows(ThreadPool* pool, int rows, int buckets, std::vector<int>& offset,
+                std::vector<int>& cursor, Visit&& visit, Place&& place) {
+  const int per_part = std::max(kMinItemsPerThread, (rows + kMaxBucketParts - 1) / kMaxBucketParts);
+  const int parts = pool ? pool->parts_for(rows, per_part) : 1;
+  cursor.assign(static_cast<size_t>(parts) * buckets, 0);
+  auto ranges = [&](auto& f) {
+    if (pool)
+      pool->for_ranges(rows, f, per_part);
+    else
+      f(0, 0, rows);
+  };
+  auto count = [&](int part, int begin, int end) {
+    int* c = cursor.data() + static_cast<size_t>(part) * buckets;
+    visit(part, begin, end, true, [&](int b, const auto&) { ++c[b]; });
+  };
+  ranges(count);
+  // each bucket's first place, and each part's first place in it
+  offset.resize(buckets + 1);
+  int e = 0;
+  for (int b = 0; b < buckets; ++b) {
+    offset[b] = e;
+    for (int p = 0; p < parts; ++p) {
+      int& c = cursor[static_cast<size_t>(p) * buckets + b];
+      const int items = c;
+      c = e;
+      e += items;
+    }
+  }
+  offset[buckets] = e;
+  auto fill = [&](int part, int begin, int end) {
+    int* c = cursor.data() + static_cast<size_t>(part) * buckets;
+    visit(part, begin, end, false, [&](int b, const auto& item) { place(c[b]++, item); });
+  };
+  ranges(fill);
+  return parts;
+}
+
 // the springs of the current list (before the new order), by lower id into the carry
 // buckets. a wrap since the last build moved particle a by wrap_s[a] box lengths, so the
-// old image (b, s) of a is now (b, s - wrap_s[a] + wrap_s[b]). rows are counted and filled
-// in chunks (any thread; shared counters): the order within a bucket may differ between
-// runs on threads, the spring a lookup finds does not (a pair image is in one bucket once).
+// old image (b, s) of a is now (b, s - wrap_s[a] + wrap_s[b]). the rows are counted and
+// filled in parts on the pool (bucket_rows), each bucket in row order; the spring a lookup
+// finds depends on no order anyway (a pair image is in one bucket once).
 void collect_springs(const Model& m, State& s, ThreadPool* pool) {
   const int n = m.n;
   const PairList& L = s.near;
@@ -41,9 +88,12 @@ void collect_springs(const Model& m, State& s, ThreadPool* pool) {
   if (static_cast<int>(L.offset.size()) != n + 1 || L.hist.size() != L.j.size() ||
       static_cast<int>(s.slot_id.size()) != n)
     return;
-  const bool shared = pool && pool->chunks_for(n) > 1;
   const bool wrapped = static_cast<int>(s.wrap_sx.size()) == n;
-  auto each = [&](int begin, int end, auto&& f) {
+  struct Spring {
+    const Canon& c;
+    const Vec3& h;
+  };
+  auto visit = [&](int, int begin, int end, bool, auto&& put) {
     for (int p = begin; p < end; ++p)
       for (int k = L.offset[p]; k < L.offset[p + 1]; ++k) {
         if (L.hist[k].isZero(0.0)) continue;
@@ -53,29 +103,26 @@ void collect_springs(const Model& m, State& s, ThreadPool* pool) {
           sx += s.wrap_sx[b] - s.wrap_sx[a];
           sy += s.wrap_sy[b] - s.wrap_sy[a];
         }
-        f(canonical(s.id[a], s.id[b], sx, sy), L.hist[k]);
+        const Canon c = canonical(s.id[a], s.id[b], sx, sy);
+        put(c.lo, Spring{c, L.hist[k]});
       }
   };
-  for_particles(pool, n, [&](int begin, int end) {
-    each(begin, end, [&](const Canon& c, const Vec3&) { bump(s.carry_off[c.lo + 1], shared); });
-  });
-  for (int i = 0; i < n; ++i) s.carry_off[i + 1] += s.carry_off[i];
-  const int total = s.carry_off[n];
-  s.carry_j.resize(total);
-  s.carry_sx.resize(total);
-  s.carry_sy.resize(total);
-  s.carry_h.resize(total);
-  s.cell_next.resize(n);
-  std::copy(s.carry_off.begin(), s.carry_off.end() - 1, s.cell_next.begin());
-  for_particles(pool, n, [&](int begin, int end) {
-    each(begin, end, [&](const Canon& c, const Vec3& h) {
-      const int e = bump(s.cell_next[c.lo], shared);
-      s.carry_j[e] = c.hi;
-      s.carry_sx[e] = static_cast<int8_t>(c.sx);
-      s.carry_sy[e] = static_cast<int8_t>(c.sy);
-      s.carry_h[e] = c.sign * h;
-    });
-  });
+  auto place = [&](int e, const Spring& sp) {
+    s.carry_j[e] = sp.c.hi;
+    s.carry_sx[e] = static_cast<int8_t>(sp.c.sx);
+    s.carry_sy[e] = static_cast<int8_t>(sp.c.sy);
+    s.carry_h[e] = sp.c.sign * sp.h;
+  };
+  // at most every entry of the list carries a spring: the arrays are sized for that before
+  // the fill
+  const size_t bound = L.j.size();
+  if (s.carry_j.size() < bound) {
+    s.carry_j.resize(bound);
+    s.carry_sx.resize(bound);
+    s.carry_sy.resize(bound);
+    s.carry_h.resize(bound);
+  }
+  bucket_rows(pool, n, n, s.carry_off, s.cell_next, visit, place);
 }
 
 // the carried spring of the pair image (a, b, shift) seen from a (zero if new)
@@ -90,48 +137,43 @@ Vec3 carried_spring(const State& s, int a, int b, int sx, int sy) {
 }  // namespace
 
 void index_partners(PairList& L, int n, std::vector<int>& scratch, ThreadPool* pool) {
-  // entries by partner, in increasing entry order, and the first row reaching each slot
-  // (pair_loop.cc pair_rows, reduce_pairs): counted and filled by rows in chunks (any
-  // thread; shared counters); on threads each partner's entries are then sorted, so the
-  // index is the same for any thread count
+  // entries by partner, in increasing entry order (bucket_rows: rows in parts, each bucket
+  // in row order), the first row reaching each slot (pair_loop.cc pair_rows,
+  // reduce_pairs), and how far ahead the entries reach (state.h PairList sweep_tail,
+  // sweep_reach), per part, then over the parts
   const int entries = L.size();
-  const bool shared = pool && pool->chunks_for(n) > 1;
-  L.rev_offset.assign(n + 1, 0);
-  L.first_row.assign(n, n);
   L.row.resize(entries);
-  for_particles(pool, n, [&](int begin, int end) {
+  L.rev_k.resize(entries);
+  struct alignas(64) Reach {
+    int tail, reach;
+  };
+  Reach part_reach[kMaxBucketParts];
+  auto visit = [&](int part, int begin, int end, bool counting, auto&& put) {
+    Reach r{n, 0};
     for (int p = begin; p < end; ++p)
       for (int k = L.offset[p]; k < L.offset[p + 1]; ++k) {
         const int q = L.j[k];
+        put(q, k);
+        if (!counting) continue;
         L.row[k] = p;
-        bump(L.rev_offset[q + 1], shared);
-        lower_to(L.first_row[q], p, shared);
+        if (q - p > n / 2)
+          r.tail = std::min(r.tail, q);
+        else
+          r.reach = std::max(r.reach, q - p);
       }
-  });
-  for (int q = 0; q < n; ++q) L.rev_offset[q + 1] += L.rev_offset[q];
-  // how far ahead the entries reach (state.h PairList sweep_tail, sweep_reach)
+    if (counting) part_reach[part] = r;
+  };
+  const int parts =
+      bucket_rows(pool, n, n, L.rev_offset, scratch, visit, [&](int e, int k) { L.rev_k[e] = k; });
   L.sweep_tail = n, L.sweep_reach = 0;
-  for (int k = 0; k < entries; ++k) {
-    const int ahead = L.j[k] - L.row[k];
-    if (ahead > n / 2)
-      L.sweep_tail = std::min(L.sweep_tail, L.j[k]);
-    else
-      L.sweep_reach = std::max(L.sweep_reach, ahead);
+  for (int p = 0; p < parts; ++p) {
+    L.sweep_tail = std::min(L.sweep_tail, part_reach[p].tail);
+    L.sweep_reach = std::max(L.sweep_reach, part_reach[p].reach);
   }
-  L.rev_k.resize(entries);
-  scratch.resize(n);
-  std::copy(L.rev_offset.begin(), L.rev_offset.end() - 1, scratch.begin());
+  L.first_row.resize(n);
   for_particles(pool, n, [&](int begin, int end) {
-    for (int k = L.offset[begin]; k < L.offset[end]; ++k)
-      L.rev_k[bump(scratch[L.j[k]], shared)] = k;
-  });
-  // one thread fills every partner's entries in increasing order already
-  if (!shared) return;
-  for_particles(pool, n, [&](int begin, int end) {
-    for (int q = begin; q < end; ++q)  // a slot's few partners: insertion sort
-      for (int a = L.rev_offset[q] + 1; a < L.rev_offset[q + 1]; ++a)
-        for (int b = a; b > L.rev_offset[q] && L.rev_k[b] < L.rev_k[b - 1]; --b)
-          std::swap(L.rev_k[b], L.rev_k[b - 1]);
+    for (int q = begin; q < end; ++q)
+      L.first_row[q] = L.rev_offset[q] < L.rev_offset[q + 1] ? L.row[L.rev_k[L.rev_offset[q]]] : n;
   });
 }
 
