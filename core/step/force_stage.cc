@@ -248,24 +248,69 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
   record_skin();
   for (int c = 0; c < chunks; ++c) slot[c].value = 0;
   // one block of rows per thread (pool->row_split(): equal shares of the list's entries at
-  // first, then of the time the blocks took), in one job: a block's rows, then, once every
-  // block before it has finished its rows, the sums of its slots that those reach
-  // (reduce_pairs reads their kept entries; nothing a later block's rows read or write)
+  // first, then of the time the blocks took to finish, counted from this job's start), in
+  // one job. the slots of a block that an earlier block's rows reach are summed from their
+  // kept entries (reduce_pairs) once every row reaching them is done: its head (the slots
+  // within the list's reach of the block's start) by the block before, right after that
+  // block's own rows, when the head's rows are done by then (else by the block itself);
+  // the rest (reached only across the periodic side, from the wrap rows at the start of
+  // the order) by the block itself after its rows. nothing a later row reads or writes;
+  // the sums are the same for any split
   BalancedSplit& split = pool->row_split();
   split.prepare(n, std::min(pool->threads(), std::max(1, n / kMinItemsPerThread)),
                 s.near.offset.data());
-  std::atomic<uint32_t> rows_done[BalancedSplit::kMaxParts];
-  for (int b = 0; b < split.parts(); ++b) rows_done[b].store(0, std::memory_order_relaxed);
+  const int parts = split.parts();
+  const PairList& L = s.near;
+  // progress[b]: 1 once the block's first rows are done (block 0: the wrap rows; later
+  // blocks: their head's rows), 2 once all its rows are; head[b]: the head's sums taken
+  std::atomic<uint32_t> progress[BalancedSplit::kMaxParts];
+  std::atomic<bool> head_taken[BalancedSplit::kMaxParts];
+  for (int b = 0; b < parts; ++b) {
+    progress[b].store(0, std::memory_order_relaxed);
+    head_taken[b].store(false, std::memory_order_relaxed);
+  }
+  auto head_end = [&](int b) {
+    return static_cast<int>(
+        std::min<int64_t>(split.end(b), int64_t{split.begin(b)} + L.sweep_reach + 1));
+  };
+  auto sum_head = [&](int b) {
+    if (!head_taken[b].exchange(true, std::memory_order_acq_rel))
+      reduce_pairs(m, s, split.begin(b), split.begin(b), head_end(b), close_in_rows);
+  };
+  auto mark = [&](int b, uint32_t v) {
+    progress[b].store(v, std::memory_order_release);
+    progress[b].notify_all();
+  };
+  const auto t0 = std::chrono::steady_clock::now();
   auto rows = [&](int block, int, int) {
-    const auto t0 = std::chrono::steady_clock::now();
-    pair_rows(m, s, dt, commit, split.begin(block), split.end(block), slot[block].value,
-              close_in_rows);
+    const int begin = split.begin(block), end = split.end(block);
+    const int first = block == 0 ? std::clamp(L.wrap_rows_end, begin, end) : head_end(block);
+    pair_rows_part(m, s, dt, commit, begin, end, begin, first, slot[block].value, close_in_rows);
+    mark(block, 1);
+    pair_rows_part(m, s, dt, commit, begin, end, first, end, slot[block].value, close_in_rows);
+    mark(block, 2);
+    // a thread waits on earlier blocks only: never on a block nobody has taken yet
+    auto earlier_done = [&] {
+      for (int b = 0; b < block; ++b) wait_at_least(progress[b], 2);
+    };
+    // the next block's head, if its rows are done already
+    if (block + 1 < parts && progress[block + 1].load(std::memory_order_acquire) >= 1) {
+      earlier_done();
+      sum_head(block + 1);
+    }
+    if (block > 0) {
+      // the rest: from earlier blocks, only the wrap rows reach it
+      for (int b = 0; b < block && split.begin(b) < L.wrap_rows_end; ++b)
+        wait_at_least(progress[b], b == 0 && L.wrap_rows_end <= split.end(0) ? 1 : 2);
+      reduce_pairs(m, s, begin, head_end(block), end, close_in_rows);
+      // the head, if the block before did not take it
+      if (!head_taken[block].load(std::memory_order_acquire)) {
+        earlier_done();
+        sum_head(block);
+      }
+    }
     split.record(block,
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    rows_done[block].store(1, std::memory_order_release);
-    rows_done[block].notify_all();
-    for (int b = 0; b < block; ++b) wait_at_least(rows_done[b], 1);
-    reduce_pairs(m, s, split.begin(block), split.end(block), close_in_rows);
   };
   pool->for_chunks(split.parts(), rows, 1);
   split.rebalance();

@@ -145,30 +145,33 @@ void index_partners(PairList& L, int n, std::vector<int>& scratch, ThreadPool* p
   L.row.resize(entries);
   L.rev_k.resize(entries);
   struct alignas(64) Reach {
-    int tail, reach;
+    int tail, reach, wrap_rows;
   };
   Reach part_reach[kMaxBucketParts];
   auto visit = [&](int part, int begin, int end, bool counting, auto&& put) {
-    Reach r{n, 0};
+    Reach r{n, 0, 0};
     for (int p = begin; p < end; ++p)
       for (int k = L.offset[p]; k < L.offset[p + 1]; ++k) {
         const int q = L.j[k];
         put(q, k);
         if (!counting) continue;
         L.row[k] = p;
-        if (q - p > n / 2)
+        if (q - p > n / 2) {
           r.tail = std::min(r.tail, q);
-        else
+          r.wrap_rows = p + 1;
+        } else {
           r.reach = std::max(r.reach, q - p);
+        }
       }
     if (counting) part_reach[part] = r;
   };
   const int parts =
       bucket_rows(pool, n, n, L.rev_offset, scratch, visit, [&](int e, int k) { L.rev_k[e] = k; });
-  L.sweep_tail = n, L.sweep_reach = 0;
+  L.sweep_tail = n, L.sweep_reach = 0, L.wrap_rows_end = 0;
   for (int p = 0; p < parts; ++p) {
     L.sweep_tail = std::min(L.sweep_tail, part_reach[p].tail);
     L.sweep_reach = std::max(L.sweep_reach, part_reach[p].reach);
+    L.wrap_rows_end = std::max(L.wrap_rows_end, part_reach[p].wrap_rows);
   }
   L.first_row.resize(n);
   for_particles(pool, n, [&](int begin, int end) {

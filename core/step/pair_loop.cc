@@ -319,11 +319,11 @@ void pair_rows_part(const Model& m, State& s, double dt, bool commit, int begin,
                                                                    from, to, max_overlap, close);
 }
 
-void reduce_pairs(const Model& m, State& s, int begin, int end, RangeFn close) {
+void reduce_pairs(const Model& m, State& s, int begin, int from, int to, RangeFn close) {
   const PairList& L = s.near;
   PairScratch& w = s.pair;
   const bool torque = m.on.rotation && m.on.tangential;
-  for (int q = begin; q < end; ++q) {
+  for (int q = from; q < to; ++q) {
     if (L.first_row[q] >= begin) continue;  // completed by its block's rows
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
     const double a = w.a[q];

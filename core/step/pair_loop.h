@@ -36,9 +36,9 @@ void pair_rows(const Model& m, State& s, double dt, bool commit, int begin, int 
 void pair_rows_part(const Model& m, State& s, double dt, bool commit, int begin, int end, int from,
                     int to, double& max_overlap, RangeFn close = nullptr);
 
-// the slots of block [begin, end) that a row before the block reaches: their sums from the
-// kept per-entry results, in the order one block adds them (bit-identical), added to s.f
-// and s.torque; then close. after the pair_rows of every block.
-void reduce_pairs(const Model& m, State& s, int begin, int end, RangeFn close = nullptr);
+// the slots [from, to) of the block that starts at `begin` that a row before the block
+// reaches: their sums from the kept per-entry results, in the order one block adds them
+// (bit-identical), added to s.f and s.torque; then close. after every row reaching them.
+void reduce_pairs(const Model& m, State& s, int begin, int from, int to, RangeFn close = nullptr);
 
 }  // namespace magfilt

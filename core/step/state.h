@@ -36,9 +36,10 @@ struct PairList {
   std::vector<int> first_row;          // near list: lowest row reaching each slot (rows)
   std::vector<int> row;                // near list: the row of each entry (size())
   // near list: the entries reaching more than rows/2 slots ahead (across a periodic side)
-  // reach slots >= sweep_tail only; every other entry reaches at most sweep_reach slots
-  // ahead of its row (the force stage's lagged sweep, force_stage.cc)
-  int sweep_tail = 0, sweep_reach = 0;
+  // reach slots >= sweep_tail only, from rows < wrap_rows_end; every other entry reaches at
+  // most sweep_reach slots ahead of its row (the force stage's lagged sweep and its blocks'
+  // sums, force_stage.cc)
+  int sweep_tail = 0, sweep_reach = 0, wrap_rows_end = 0;
   double cutoff = 0;  // list radius = interaction cut-off + skin [m]
   int builds = 0;
   void clear_entries() {

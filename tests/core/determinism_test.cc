@@ -133,8 +133,11 @@ std::vector<Vec3> pair_sums(const Model& m, State& s, int block, int* gathered) 
   for (int b = 0; b < n; b += block) pair_rows(m, s, m.dt, false, b, std::min(n, b + block), ov);
   *gathered = 0;
   for (int b = 0; b < n; b += block) {
-    reduce_pairs(m, s, b, std::min(n, b + block));
-    for (int q = b; q < std::min(n, b + block); ++q) *gathered += s.near.first_row[q] < b;
+    // in two parts, as two threads share a block's sums (force_stage.cc)
+    const int e = std::min(n, b + block), mid = b + (e - b) / 3;
+    reduce_pairs(m, s, b, mid, e);
+    reduce_pairs(m, s, b, b, mid);
+    for (int q = b; q < e; ++q) *gathered += s.near.first_row[q] < b;
   }
   std::vector<Vec3> out(s.f.begin(), s.f.end());
   out.insert(out.end(), s.torque.begin(), s.torque.end());
