@@ -231,64 +231,127 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
     s.max_overlap_rel = ov;
     return;
   }
-  // threads: the first pass in chunks (any thread takes any chunk); the pair rows in one
-  // block per thread (few slots of a block are reached from the block before); those
-  // slots' sums in the order one block adds them (pair_loop.cc). the largest overlap is
-  // reduced per chunk (max is exact: order does not matter)
+  // threads: the pair rows in one block per thread (pool->row_split(): equal shares of the
+  // list's entries at first, then of the time the blocks took to finish, counted from the
+  // rows' job start). the slots of a block that an earlier block's rows reach are summed
+  // from their kept entries (reduce_pairs, in the order one block adds them) once every
+  // row reaching them is done: its head (the slots within the list's reach of the block's
+  // start) by the block before, right after that block's own rows, when the head's rows
+  // are done by then (else by the block itself); the rest (reached only across the
+  // periodic side, from the wrap rows at the start of the order) by the block itself after
+  // its rows. nothing a later row reads or writes; the sums are the same for any split.
+  // the largest overlap is reduced per block (max is exact: order does not matter)
   PartSlot* slot = pool->chunk_slots();
-  auto chunk_first = [&](int chunk, int begin, int end) {
-    slot[chunk].value = 0;
-    first(begin, end, slot[chunk].value);
-  };
-  pool->for_chunks(n, chunk_first);
-  // the first pass's largest overlap, the slots free for the skin criterion and the rows
-  const int chunks = pool->chunks_for(n);
-  double ov = 0;
-  for (int c = 0; c < chunks; ++c) ov = std::max(ov, slot[c].value);
-  record_skin();
-  for (int c = 0; c < chunks; ++c) slot[c].value = 0;
-  // one block of rows per thread (pool->row_split(): equal shares of the list's entries at
-  // first, then of the time the blocks took to finish, counted from this job's start), in
-  // one job. the slots of a block that an earlier block's rows reach are summed from their
-  // kept entries (reduce_pairs) once every row reaching them is done: its head (the slots
-  // within the list's reach of the block's start) by the block before, right after that
-  // block's own rows, when the head's rows are done by then (else by the block itself);
-  // the rest (reached only across the periodic side, from the wrap rows at the start of
-  // the order) by the block itself after its rows. nothing a later row reads or writes;
-  // the sums are the same for any split
   BalancedSplit& split = pool->row_split();
   split.prepare(n, std::min(pool->threads(), std::max(1, n / kMinItemsPerThread)),
                 s.near.offset.data());
   const int parts = split.parts();
   const PairList& L = s.near;
-  // progress[b]: 1 once the block's first rows are done (block 0: the wrap rows; later
-  // blocks: their head's rows), 2 once all its rows are; head[b]: the head's sums taken
-  std::atomic<uint32_t> progress[BalancedSplit::kMaxParts];
-  std::atomic<bool> head_taken[BalancedSplit::kMaxParts];
-  for (int b = 0; b < parts; ++b) {
-    progress[b].store(0, std::memory_order_relaxed);
-    head_taken[b].store(false, std::memory_order_relaxed);
-  }
+  const int tail = std::clamp(L.sweep_tail, 0, n);
   auto head_end = [&](int b) {
     return static_cast<int>(
         std::min<int64_t>(split.end(b), int64_t{split.begin(b)} + L.sweep_reach + 1));
+  };
+  // one job, each block sweeping its rows behind its own first pass (as one thread does),
+  // when the blocks hold the list's edges: each block longer than the reach (a block's rows
+  // reach the next block's head only), the wrap rows in the first block and the slots they
+  // reach in the last, beyond its head. else the first pass in chunks, then the rows
+  bool one_job = open_in_pass && parts >= 2 && L.sweep_reach <= kSweepMaxReach &&
+                 L.wrap_rows_end <= split.end(0) && tail >= head_end(parts - 1);
+  for (int b = 1; b < parts && one_job; ++b)
+    one_job = int64_t{split.begin(b)} + L.sweep_reach + 1 < split.end(b);
+  if (!one_job) {
+    auto chunk_first = [&](int chunk, int begin, int end) {
+      slot[chunk].value = 0;
+      first(begin, end, slot[chunk].value);
+    };
+    pool->for_chunks(n, chunk_first);
+    record_skin();
+  }
+  double ov = 0;
+  if (!one_job)
+    for (int c = 0; c < pool->chunks_for(n); ++c) ov = std::max(ov, slot[c].value);
+  for (int b = 0; b < parts; ++b) slot[b].value = 0;
+  // progress[b]: 1 once the block's first rows are done (block 0: the wrap rows; later
+  // blocks: their head's rows), 2 once all its rows are; head_taken[b]: the head's sums
+  // taken. one job: passed[b] (b >= 1) once the head of block b had its first pass (by the
+  // block or, when it is late, by the block before: pass_taken), passed[0] once the slots
+  // the wrap rows reach had theirs (by block 0)
+  std::atomic<uint32_t> progress[BalancedSplit::kMaxParts], passed[BalancedSplit::kMaxParts];
+  std::atomic<bool> head_taken[BalancedSplit::kMaxParts], pass_taken[BalancedSplit::kMaxParts];
+  for (int b = 0; b < parts; ++b) {
+    progress[b].store(0, std::memory_order_relaxed);
+    passed[b].store(0, std::memory_order_relaxed);
+    head_taken[b].store(false, std::memory_order_relaxed);
+    pass_taken[b].store(false, std::memory_order_relaxed);
+  }
+  auto mark = [](std::atomic<uint32_t>& a, uint32_t v) {
+    a.store(v, std::memory_order_release);
+    a.notify_all();
   };
   auto sum_head = [&](int b) {
     if (!head_taken[b].exchange(true, std::memory_order_acq_rel))
       reduce_pairs(m, s, split.begin(b), split.begin(b), head_end(b), close_in_rows);
   };
-  auto mark = [&](int b, uint32_t v) {
-    progress[b].store(v, std::memory_order_release);
-    progress[b].notify_all();
+  auto pass_head = [&](int b, double& ov_b) {
+    if (!pass_taken[b].exchange(true, std::memory_order_acq_rel)) {
+      first(split.begin(b), head_end(b), ov_b);
+      mark(passed[b], 1);
+    } else {
+      wait_at_least(passed[b], 1);
+    }
+  };
+  // the block's rows (in one job: behind its first pass), with the progress marks
+  auto block_rows = [&](int block, double& ov_b) {
+    const int begin = split.begin(block), end = split.end(block);
+    const int first_rows = block == 0 ? std::clamp(L.wrap_rows_end, begin, end) : head_end(block);
+    if (!one_job) {
+      pair_rows_part(m, s, dt, commit, begin, end, begin, first_rows, ov_b, close_in_rows);
+      mark(progress[block], 1);
+      pair_rows_part(m, s, dt, commit, begin, end, first_rows, end, ov_b, close_in_rows);
+      return;
+    }
+    if (first_rows == begin) mark(progress[block], 1);
+    const bool last = block == parts - 1;
+    const int stop = last ? tail : end;  // this block's own first pass ends here
+    int done = begin;                    // [begin, done) and the edges passed
+    if (block == 0) {
+      first(tail, n, ov_b);  // the slots the wrap rows reach (in the last block)
+      mark(passed[0], 1);
+    } else {
+      pass_head(block, ov_b);
+      done = head_end(block);
+    }
+    bool next_head = block + 1 >= parts, wrap_slots = !last;
+    for (int r = begin; r < end;) {
+      int e = std::min(end, r + kSweepBlock);
+      if (r < first_rows && e > first_rows) e = first_rows;
+      const int64_t reach = int64_t{e} + L.sweep_reach;
+      const int need = static_cast<int>(std::min<int64_t>(stop, reach));
+      if (done < need) {
+        const int upto = static_cast<int>(std::min<int64_t>(stop, int64_t{need} + kSweepBlock));
+        first(done, upto, ov_b);
+        done = upto;
+      }
+      if (!next_head && reach > end) {  // the rows reach the next block's head
+        pass_head(block + 1, ov_b);
+        next_head = true;
+      }
+      if (!wrap_slots && reach > tail) {  // the rows reach the slots block 0 passed
+        wait_at_least(passed[0], 1);
+        wrap_slots = true;
+      }
+      pair_rows_part(m, s, dt, commit, begin, end, r, e, ov_b, close_in_rows);
+      if (e == first_rows) mark(progress[block], 1);
+      r = e;
+    }
+    if (done < stop) first(done, stop, ov_b);
   };
   const auto t0 = std::chrono::steady_clock::now();
   auto rows = [&](int block, int, int) {
     const int begin = split.begin(block), end = split.end(block);
-    const int first = block == 0 ? std::clamp(L.wrap_rows_end, begin, end) : head_end(block);
-    pair_rows_part(m, s, dt, commit, begin, end, begin, first, slot[block].value, close_in_rows);
-    mark(block, 1);
-    pair_rows_part(m, s, dt, commit, begin, end, first, end, slot[block].value, close_in_rows);
-    mark(block, 2);
+    block_rows(block, slot[block].value);
+    mark(progress[block], 2);
     // a thread waits on earlier blocks only: never on a block nobody has taken yet
     auto earlier_done = [&] {
       for (int b = 0; b < block; ++b) wait_at_least(progress[b], 2);
@@ -312,10 +375,11 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
     split.record(block,
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   };
-  pool->for_chunks(split.parts(), rows, 1);
+  pool->for_chunks(parts, rows, 1);
   split.rebalance();
+  if (one_job) record_skin();
   close_after();
-  for (int b = 0; b < split.parts(); ++b) ov = std::max(ov, slot[b].value);
+  for (int b = 0; b < parts; ++b) ov = std::max(ov, slot[b].value);
   s.max_overlap_rel = ov;
 }
 
