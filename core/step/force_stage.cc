@@ -232,8 +232,9 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
     return;
   }
   // threads: the pair rows in one block per thread (pool->row_split(): equal shares of the
-  // list's entries at first, then of the time the blocks took to finish, counted from the
-  // rows' job start). the slots of a block that an earlier block's rows reach are summed
+  // list's entries at first, then of the time each block took, its sums included: a
+  // thread's wake-up is left out, so a block whose thread was once late is not shrunk for
+  // good). the slots of a block that an earlier block's rows reach are summed
   // from their kept entries (reduce_pairs, in the order one block adds them) once every
   // row reaching them is done: its head (the slots within the list's reach of the block's
   // start) by the block before, right after that block's own rows, when the head's rows
@@ -347,8 +348,8 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
     }
     if (done < stop) first(done, stop, ov_b);
   };
-  const auto t0 = std::chrono::steady_clock::now();
   auto rows = [&](int block, int, int) {
+    const auto t0 = std::chrono::steady_clock::now();
     const int begin = split.begin(block), end = split.end(block);
     block_rows(block, slot[block].value);
     mark(progress[block], 2);
@@ -377,7 +378,10 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
   };
   pool->for_chunks(parts, rows, 1);
   split.rebalance();
-  if (one_job) record_skin();
+  if (one_job) {
+    record_skin();
+    ++s.swept_block_steps;
+  }
   close_after();
   for (int b = 0; b < parts; ++b) ov = std::max(ov, slot[b].value);
   s.max_overlap_rel = ov;

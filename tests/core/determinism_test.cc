@@ -94,6 +94,42 @@ TEST(Determinism, BitIdenticalForAnyThreadCountAndSameSeed) {
   EXPECT_NE(run(1, 8).hash, one.hash);
 }
 
+// the threaded step in one job (each row block passes its own particles just ahead of its
+// rows, force_stage.cc): 2000 beads stored in cell order in a 16 x 16 d box, so that each
+// of two to four blocks holds more than the list's reach (and the last one also the slots
+// reached across the periodic side). more threads than cores also make late blocks, whose
+// heads the block before passes
+TEST(Determinism, SweptBlocksGiveTheBitsOfOneThread) {
+  auto run_swept = [](int threads, int64_t* swept) {
+    v1::Scene sc = settling_scene(threads, 3);
+    sc.mutable_domain()->set_lx_m(0.016);
+    sc.mutable_domain()->set_ly_m(0.016);
+    sc.mutable_particles()->set_count(2000);
+    sc.mutable_numerics()->set_particle_storage(v1::STORAGE_SPATIAL);
+    const Model m = compile(sc);
+    State s = make_state(m);
+    std::optional<ThreadPool> pool;
+    if (threads > 1) pool.emplace(threads);
+    ThreadPool* p = pool ? &*pool : nullptr;
+    initialize(m, s, p);
+    for (int k = 0; k < 1500; ++k) step(m, s, p);
+    *swept = s.swept_block_steps;
+    return std::pair{hash_state(s), kinetic_energy(m, s, p)};
+  };
+  int64_t swept = 0;
+  const auto one = run_swept(1, &swept);
+  EXPECT_EQ(swept, 0);
+  for (const int threads : {2, 3, 4}) {
+    const auto many = run_swept(threads, &swept);
+    EXPECT_EQ(many.first, one.first) << threads << " threads";
+    EXPECT_EQ(many.second, one.second) << threads << " threads";
+    // on 2 threads most steps ran in one job (1400 of 1500 on an idle machine). 3 and 4
+    // threads on 2 cores: the split shrinks the blocks of the threads that wait for a core,
+    // and the step falls back to the first pass in chunks; the bits stay the same
+    if (threads == 2) EXPECT_GT(swept, 100) << threads << " threads";
+  }
+}
+
 TEST(Determinism, PoolPartitionIsStaticAndCoversTheRange) {
   ThreadPool pool(3);
   std::vector<int> owner(1000, -1);
