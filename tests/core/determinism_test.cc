@@ -57,20 +57,28 @@ struct Outcome {
   double energy;  // the kinetic energy summed on the run's threads
 };
 
-Outcome run(int threads, uint64_t seed) {
-  const Model m = compile(settling_scene(threads, seed));
+// runs the model `steps` steps on `threads` threads (the caller owns them, step.h) and
+// returns what f makes of the final state and the pool (nullptr on one thread)
+template <class F>
+auto run_steps(const Model& m, int threads, int steps, F&& f) {
   State s = make_state(m);
-  // the caller owns the threads (step.h)
   std::optional<ThreadPool> pool;
   if (threads > 1) pool.emplace(threads);
   ThreadPool* p = pool ? &*pool : nullptr;
   initialize(m, s, p);
+  for (int k = 0; k < steps; ++k) step(m, s, p);
+  return f(s, p);
+}
+
+Outcome run(int threads, uint64_t seed) {
+  const Model m = compile(settling_scene(threads, seed));
   // 2500 steps = 0.029 s: the pour is under way, beads collide with each other and the wall
-  for (int k = 0; k < 2500; ++k) step(m, s, p);
-  int contacts = 0;
-  for (int k = 0; k < s.near.size(); ++k) contacts += !s.near.hist[k].isZero(0.0);
-  const int parts = p ? p->last_parts() : 1;
-  return {hash_state(s), parts, contacts, kinetic_energy(m, s, p)};
+  return run_steps(m, threads, 2500, [&](State& s, ThreadPool* p) {
+    int contacts = 0;
+    for (int k = 0; k < s.near.size(); ++k) contacts += !s.near.hist[k].isZero(0.0);
+    const int parts = p ? p->last_parts() : 1;
+    return Outcome{hash_state(s), parts, contacts, kinetic_energy(m, s, p)};
+  });
 }
 
 TEST(Determinism, BitIdenticalForAnyThreadCountAndSameSeed) {
@@ -107,14 +115,10 @@ TEST(Determinism, SweptBlocksGiveTheBitsOfOneThread) {
     sc.mutable_particles()->set_count(2000);
     sc.mutable_numerics()->set_particle_storage(v1::STORAGE_SPATIAL);
     const Model m = compile(sc);
-    State s = make_state(m);
-    std::optional<ThreadPool> pool;
-    if (threads > 1) pool.emplace(threads);
-    ThreadPool* p = pool ? &*pool : nullptr;
-    initialize(m, s, p);
-    for (int k = 0; k < 1500; ++k) step(m, s, p);
-    *swept = s.swept_block_steps;
-    return std::pair{hash_state(s), kinetic_energy(m, s, p)};
+    return run_steps(m, threads, 1500, [&](State& s, ThreadPool* p) {
+      *swept = s.swept_block_steps;
+      return std::pair{hash_state(s), kinetic_energy(m, s, p)};
+    });
   };
   int64_t swept = 0;
   const auto one = run_swept(1, &swept);
