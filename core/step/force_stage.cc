@@ -294,6 +294,8 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
     if (!head_taken[b].exchange(true, std::memory_order_acq_rel))
       reduce_pairs(m, s, split.begin(b), split.begin(b), head_end(b), close_in_rows);
   };
+  // the first pass of block b's head by whichever thread claims it first; the other waits
+  // for the thread that holds it, never for a block nobody has taken yet
   auto pass_head = [&](int b, double& ov_b) {
     if (!pass_taken[b].exchange(true, std::memory_order_acq_rel)) {
       first(split.begin(b), head_end(b), ov_b);
