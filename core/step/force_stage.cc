@@ -267,11 +267,12 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
       first(begin, end, slot[chunk].value);
     };
     pool->for_chunks(n, chunk_first);
-    record_skin();
   }
   double ov = 0;
-  if (!one_job)
+  if (!one_job) {
     for (int c = 0; c < pool->chunks_for(n); ++c) ov = std::max(ov, slot[c].value);
+    record_skin();  // after the slots are read: its exact pass may use them
+  }
   for (int b = 0; b < parts; ++b) slot[b].value = 0;
   // progress[b]: 1 once the block's first rows are done (block 0: the wrap rows; later
   // blocks: their head's rows), 2 once all its rows are; head_taken[b]: the head's sums
@@ -380,12 +381,12 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
   };
   pool->for_chunks(parts, rows, 1);
   split.rebalance();
+  for (int b = 0; b < parts; ++b) ov = std::max(ov, slot[b].value);
   if (one_job) {
-    record_skin();
+    record_skin();  // after the slots are read: its exact pass may use them
     ++s.swept_block_steps;
   }
   close_after();
-  for (int b = 0; b < parts; ++b) ov = std::max(ov, slot[b].value);
   s.max_overlap_rel = ov;
 }
 

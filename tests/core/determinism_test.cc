@@ -9,6 +9,7 @@
 #include <cstring>
 #include <optional>
 #include <string>
+#include <tuple>
 
 #include <google/protobuf/util/json_util.h>
 
@@ -57,28 +58,34 @@ struct Outcome {
   double energy;  // the kinetic energy summed on the run's threads
 };
 
-// runs the model `steps` steps on `threads` threads (the caller owns them, step.h) and
-// returns what f makes of the final state and the pool (nullptr on one thread)
-template <class F>
-auto run_steps(const Model& m, int threads, int steps, F&& f) {
+// runs the model `steps` steps on `threads` threads (the caller owns them, step.h), calls
+// each(state) after every step, and returns what f makes of the final state and the pool
+// (nullptr on one thread)
+template <class Each, class F>
+auto run_steps(const Model& m, int threads, int steps, Each&& each, F&& f) {
   State s = make_state(m);
   std::optional<ThreadPool> pool;
   if (threads > 1) pool.emplace(threads);
   ThreadPool* p = pool ? &*pool : nullptr;
   initialize(m, s, p);
-  for (int k = 0; k < steps; ++k) step(m, s, p);
+  for (int k = 0; k < steps; ++k) {
+    step(m, s, p);
+    each(s);
+  }
   return f(s, p);
 }
 
 Outcome run(int threads, uint64_t seed) {
   const Model m = compile(settling_scene(threads, seed));
   // 2500 steps = 0.029 s: the pour is under way, beads collide with each other and the wall
-  return run_steps(m, threads, 2500, [&](State& s, ThreadPool* p) {
-    int contacts = 0;
-    for (int k = 0; k < s.near.size(); ++k) contacts += !s.near.hist[k].isZero(0.0);
-    const int parts = p ? p->last_parts() : 1;
-    return Outcome{hash_state(s), parts, contacts, kinetic_energy(m, s, p)};
-  });
+  return run_steps(
+      m, threads, 2500, [](const State&) {},
+      [&](State& s, ThreadPool* p) {
+        int contacts = 0;
+        for (int k = 0; k < s.near.size(); ++k) contacts += !s.near.hist[k].isZero(0.0);
+        const int parts = p ? p->last_parts() : 1;
+        return Outcome{hash_state(s), parts, contacts, kinetic_energy(m, s, p)};
+      });
 }
 
 TEST(Determinism, BitIdenticalForAnyThreadCountAndSameSeed) {
@@ -115,9 +122,17 @@ TEST(Determinism, SweptBlocksGiveTheBitsOfOneThread) {
     sc.mutable_particles()->set_count(2000);
     sc.mutable_numerics()->set_particle_storage(v1::STORAGE_SPATIAL);
     const Model m = compile(sc);
-    return run_steps(m, threads, 1500, [&](State& s, ThreadPool* p) {
+    // the largest overlap of every force call (its per-block slots read before the skin
+    // criterion's pass reuses them), hashed over the run
+    uint64_t overlaps = 1469598103934665603ULL;
+    auto each = [&](const State& s) {
+      uint64_t bits;
+      std::memcpy(&bits, &s.max_overlap_rel, sizeof bits);
+      overlaps = (overlaps ^ bits) * 1099511628211ULL;
+    };
+    return run_steps(m, threads, 1500, each, [&](State& s, ThreadPool* p) {
       *swept = s.swept_block_steps;
-      return std::pair{hash_state(s), kinetic_energy(m, s, p)};
+      return std::tuple{hash_state(s), kinetic_energy(m, s, p), overlaps};
     });
   };
   int64_t swept = 0;
@@ -125,8 +140,9 @@ TEST(Determinism, SweptBlocksGiveTheBitsOfOneThread) {
   EXPECT_EQ(swept, 0);
   for (const int threads : {2, 3, 4}) {
     const auto many = run_swept(threads, &swept);
-    EXPECT_EQ(many.first, one.first) << threads << " threads";
-    EXPECT_EQ(many.second, one.second) << threads << " threads";
+    EXPECT_EQ(std::get<0>(many), std::get<0>(one)) << threads << " threads";
+    EXPECT_EQ(std::get<1>(many), std::get<1>(one)) << threads << " threads";
+    EXPECT_EQ(std::get<2>(many), std::get<2>(one)) << threads << " threads";
     // on 2 threads most steps ran in one job (1400 of 1500 on an idle machine). 3 and 4
     // threads on 2 cores: the split shrinks the blocks of the threads that wait for a core,
     // and the step falls back to the first pass in chunks; the bits stay the same
