@@ -198,6 +198,32 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
     s.moved_step = s.step + 1;
     s.moved = s.skin_travel > 0.5 * m.skin * (1 - 1e-6) && beyond_half_skin(m, s, pool);
   };
+  // a sweep: the rows [begin, end) of a block follow the first pass of the slots [done,
+  // stop) a little ahead of them (as far as their entries reach: state.h PairList
+  // sweep_reach), so the rows and the closing kick find their particles still in the cache.
+  // before each run of rows, edge(reach) readies what lies beyond stop up to slot reach;
+  // after it, ran(e) sees the rows done up to e (a run also ends at cut). the same bits as
+  // the first pass over all and then the rows (each is per particle, in any order and
+  // partition)
+  auto sweep = [&](int begin, int end, int done, int stop, int cut, double& ov_b, auto&& edge,
+                   auto&& ran) {
+    for (int r = begin; r < end;) {
+      int e = std::min(end, r + kSweepBlock);
+      if (r < cut && e > cut) e = cut;
+      const int64_t reach = int64_t{e} + s.near.sweep_reach;
+      const int need = static_cast<int>(std::min<int64_t>(stop, reach));
+      if (done < need) {
+        const int upto = static_cast<int>(std::min<int64_t>(stop, int64_t{need} + kSweepBlock));
+        first(done, upto, ov_b);
+        done = upto;
+      }
+      edge(reach);
+      pair_rows_part(m, s, dt, commit, begin, end, r, e, ov_b, close_in_rows);
+      ran(e);
+      r = e;
+    }
+    if (done < stop) first(done, stop, ov_b);
+  };
   // the threaded loop needs the per-entry results (sized for numerics.threads > 1)
   if (!pool || pool->chunks_for(n) <= 1 || s.pair.ef.size() != s.near.j.size()) {
     double ov = 0;
@@ -205,26 +231,12 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
       first(0, n, ov);
       pair_rows(m, s, dt, commit, 0, n, ov, close_in_rows);
     } else {
-      // one sweep: the rows of a block follow the first pass a little ahead of them (as
-      // far as their entries reach: state.h PairList sweep_reach), the slots that entries
-      // reach across a periodic side (from sweep_tail on) passed first, so the rows and the
-      // closing kick find their particles still in the cache. the same bits as the first
-      // pass over all and then the rows (each is per particle, in any order and partition)
-      const PairList& L = s.near;
-      const int tail = std::clamp(L.sweep_tail, 0, n);
+      // one sweep over all rows, the slots that entries reach across a periodic side (from
+      // sweep_tail on) passed first
+      const int tail = std::clamp(s.near.sweep_tail, 0, n);
       first(tail, n, ov);
-      int passed = 0;  // [0, passed) and [tail, n) have had the first pass
-      for (int b = 0; b < n; b += kSweepBlock) {
-        const int e = std::min(n, b + kSweepBlock);
-        const int need = std::min<int64_t>(tail, int64_t{e} + L.sweep_reach);
-        if (passed < need) {
-          const int upto = static_cast<int>(std::min<int64_t>(tail, int64_t{need} + kSweepBlock));
-          first(passed, upto, ov);
-          passed = upto;
-        }
-        pair_rows_part(m, s, dt, commit, 0, n, b, e, ov, close_in_rows);
-      }
-      if (passed < tail) first(passed, tail, ov);
+      sweep(
+          0, n, 0, tail, 0, ov, [](int64_t) {}, [](int) {});
     }
     record_skin();
     close_after();
@@ -259,17 +271,14 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
   // reach in the last, beyond its head. else the first pass in chunks, then the rows
   bool one_job = open_in_pass && parts >= 2 && L.sweep_reach <= kSweepMaxReach &&
                  L.wrap_rows_end <= split.end(0) && tail >= head_end(parts - 1);
-  for (int b = 1; b < parts && one_job; ++b)
-    one_job = int64_t{split.begin(b)} + L.sweep_reach + 1 < split.end(b);
+  for (int b = 1; b < parts && one_job; ++b) one_job = head_end(b) < split.end(b);
+  double ov = 0;
   if (!one_job) {
     auto chunk_first = [&](int chunk, int begin, int end) {
       slot[chunk].value = 0;
       first(begin, end, slot[chunk].value);
     };
     pool->for_chunks(n, chunk_first);
-  }
-  double ov = 0;
-  if (!one_job) {
     for (int c = 0; c < pool->chunks_for(n); ++c) ov = std::max(ov, slot[c].value);
     record_skin();  // after the slots are read: its exact pass may use them
   }
@@ -327,16 +336,7 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
       done = head_end(block);
     }
     bool next_head = block + 1 >= parts, wrap_slots = !last;
-    for (int r = begin; r < end;) {
-      int e = std::min(end, r + kSweepBlock);
-      if (r < first_rows && e > first_rows) e = first_rows;
-      const int64_t reach = int64_t{e} + L.sweep_reach;
-      const int need = static_cast<int>(std::min<int64_t>(stop, reach));
-      if (done < need) {
-        const int upto = static_cast<int>(std::min<int64_t>(stop, int64_t{need} + kSweepBlock));
-        first(done, upto, ov_b);
-        done = upto;
-      }
+    auto edge = [&](int64_t reach) {
       if (!next_head && reach > end) {  // the rows reach the next block's head
         pass_head(block + 1, ov_b);
         next_head = true;
@@ -345,11 +345,10 @@ void compute_forces(const Model& m, State& s, double dt, bool commit, ThreadPool
         wait_at_least(passed[0], 1);
         wrap_slots = true;
       }
-      pair_rows_part(m, s, dt, commit, begin, end, r, e, ov_b, close_in_rows);
+    };
+    sweep(begin, end, done, stop, first_rows, ov_b, edge, [&](int e) {
       if (e == first_rows) mark(progress[block], 1);
-      r = e;
-    }
-    if (done < stop) first(done, stop, ov_b);
+    });
   };
   auto rows = [&](int block, int, int) {
     const auto t0 = std::chrono::steady_clock::now();

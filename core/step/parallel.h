@@ -146,18 +146,6 @@ inline int bump(int& c, bool shared) {
   return shared ? __atomic_fetch_add(&c, 1, __ATOMIC_RELAXED) : c++;
 }
 
-// c = min(c, v): atomic when other threads may lower c at once, else plain.
-inline void lower_to(int& c, int v, bool shared) {
-  if (!shared) {
-    c = std::min(c, v);
-    return;
-  }
-  int old = __atomic_load_n(&c, __ATOMIC_RELAXED);
-  while (v < old &&
-         !__atomic_compare_exchange_n(&c, &old, v, true, __ATOMIC_RELAXED, __ATOMIC_RELAXED)) {
-  }
-}
-
 // waits until a holds at least `value` (spinning briefly, then yielding, then blocking, as
 // the pool's workers wait); the writer raises it with a release store and notify_all().
 void wait_at_least(const std::atomic<uint32_t>& a, uint32_t value);

@@ -217,7 +217,7 @@ struct State {
   double max_overlap_rel = 0;     // largest overlap / smaller diameter at the last force call
   int64_t swept_block_steps = 0;  // force calls whose threaded rows swept their blocks in one job
   double kinetic_energy = 0;
-  std::vector<double> energy_terms;  // its terms by id, when summed on the pool (2 n)
+  std::vector<double> energy_terms;  // its terms by storage index, when on the pool (2 n)
 };
 
 }  // namespace magfilt
