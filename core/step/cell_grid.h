@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "core/model/model.h"
 #include "core/step/state.h"
@@ -45,6 +46,33 @@ struct Grid {
         }
       }
     }
+  }
+
+  // a stencil cell with its image shift (in box lengths), and that shift in metres
+  struct StencilCell {
+    int cell;
+    int8_t shx, shy;
+    Vec3 shift;
+  };
+  static constexpr int kMaxUpperStencil = 64;
+  // the cells of the stencil around cell (ix, iy, iz) whose index is at least its own, in
+  // for_each_stencil_cell's order: in the cell order a lower cell holds only lower slots,
+  // so a half list's row (partners q >= p) finds nothing there. -1 when more than
+  // kMaxUpperStencil cells qualify (a box a few cells wide with a wide stencil)
+  int upper_stencil(int ix, int iy, int iz, double lx, double ly, StencilCell* out) const {
+    const int own = index(ix, iy, iz);
+    int count = 0;
+    bool full = false;
+    for_each_stencil_cell(ix, iy, iz, [&](int c, int shx, int shy) {
+      if (c < own || full) return;
+      if (count == kMaxUpperStencil) {
+        full = true;
+        return;
+      }
+      out[count++] = {c, static_cast<int8_t>(shx), static_cast<int8_t>(shy),
+                      Vec3(shx * lx, shy * ly, 0.0)};
+    });
+    return full ? -1 : count;
   }
 };
 

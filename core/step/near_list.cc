@@ -276,24 +276,47 @@ void build_near_list(const Model& m, State& s, ThreadPool* pool, bool resort) {
 
   // entries: partners q > p in the stencil cells (cells hold contiguous slots), or p's
   // own images with a positive shift. rows are searched in chunks (any thread), each
-  // into its own buffer, then copied into the list in row order.
-  auto row = [&](int p, auto&& emit) {
+  // into its own buffer, then copied into the list in row order. a chunk's rows walk the
+  // cells of their own cell's upper stencil (cell_grid.h), listed once per cell
+  struct RowCells {
+    int cell = -1;  // the cell the list is for
+    int count = 0;  // -1: the whole stencil, per row
+    detail::Grid::StencilCell c[detail::Grid::kMaxUpperStencil];
+  };
+  auto row = [&](int p, RowCells& rc_cells, auto&& emit) {
     int ix, iy, iz;
     g.cell_of(w.x[p], ix, iy, iz);
+    const int own = g.index(ix, iy, iz);
+    if (own != rc_cells.cell) {
+      rc_cells.cell = own;
+      rc_cells.count = g.upper_stencil(ix, iy, iz, m.lx, m.ly, rc_cells.c);
+    }
     const Vec3 xp = w.x[p];
     const double rp = w.a[p] + m.near_gap + m.skin;
     int count = 0;
-    g.for_each_stencil_cell(ix, iy, iz, [&](int c, int shx, int shy) {
-      const bool self_ok = shx > 0 || (shx == 0 && shy > 0);
-      const Vec3 shift(shx * m.lx, shy * m.ly, 0.0);
-      for (int q = std::max(s.cell_start[c], p); q < s.cell_start[c + 1]; ++q) {
-        if (q == p && !self_ok) continue;
+    auto scan = [&](int c, int shx, int shy, const Vec3& shift) {
+      int q = s.cell_start[c];
+      if (q <= p) {  // p's own cell: partners above p, p itself only as a forward image
+        q = p;
+        if (!(shx > 0 || (shx == 0 && shy > 0))) ++q;
+      }
+      for (const int q_end = s.cell_start[c + 1]; q < q_end; ++q) {
         const double rc = rp + w.a[q];
         if ((xp - w.x[q] - shift).squaredNorm() >= rc * rc) continue;
         emit(q, static_cast<int8_t>(shx), static_cast<int8_t>(shy));
         ++count;
       }
-    });
+    };
+    if (rc_cells.count >= 0) {
+      for (int k = 0; k < rc_cells.count; ++k) {
+        const detail::Grid::StencilCell& sc = rc_cells.c[k];
+        scan(sc.cell, sc.shx, sc.shy, sc.shift);
+      }
+    } else {
+      g.for_each_stencil_cell(ix, iy, iz, [&](int c, int shx, int shy) {
+        if (c >= own) scan(c, shx, shy, Vec3(shx * m.lx, shy * m.ly, 0.0));
+      });
+    }
     return count;
   };
   L.clear_entries();
@@ -301,8 +324,9 @@ void build_near_list(const Model& m, State& s, ThreadPool* pool, bool resort) {
   L.offset[0] = 0;
   const int chunks = pool ? pool->chunks_for(n) : 1;
   if (chunks <= 1) {
+    RowCells cells;
     for (int p = 0; p < n; ++p) {
-      row(p, [&](int q, int8_t shx, int8_t shy) {
+      row(p, cells, [&](int q, int8_t shx, int8_t shy) {
         L.j.push_back(q);
         L.sx.push_back(shx);
         L.sy.push_back(shy);
@@ -325,8 +349,9 @@ void build_near_list(const Model& m, State& s, ThreadPool* pool, bool resort) {
       b.j.clear();
       b.sx.clear();
       b.sy.clear();
+      RowCells cells;
       for (int p = begin; p < end; ++p)
-        L.offset[p + 1] = row(p, [&](int q, int8_t shx, int8_t shy) {
+        L.offset[p + 1] = row(p, cells, [&](int q, int8_t shx, int8_t shy) {
           b.j.push_back(q);
           b.sx.push_back(shx);
           b.sy.push_back(shy);
