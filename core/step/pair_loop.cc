@@ -156,6 +156,15 @@ struct Rows<std::tuple<T...>, kRot> {
     }
   }
 
+  // whether every entry of rows [p0, p1] has its partner's sum completed by the block
+  // [begin, end) (state.h PairList: only the wrap rows reach beyond sweep_reach, into the
+  // slots from sweep_tail on; a slot's first row lies within the reach before it)
+  static bool inner_rows(const PairList& L, int begin, int end, int p0, int p1) {
+    const int64_t reach = L.sweep_reach;
+    return p0 >= std::max<int64_t>(L.wrap_rows_end, begin + reach) &&
+           p1 + reach < std::min(end, L.sweep_tail);
+  }
+
   // only contact terms act: an open entry adds nothing (a sum less +0 is itself), so the
   // rows walk the batch's contacts, not the entries. a run of entries at a time: its
   // contacts add to their rows' sums (own_f, own_t), then the rows it completes are
@@ -180,7 +189,7 @@ struct Rows<std::tuple<T...>, kRot> {
     for (int k0 = L.offset[from]; k0 < k_last;) {
       contacts.fill<kTorque, kFriction>(m, sv, L, k0, k_last, dt, commit);
       const int k1 = contacts.k_end;
-      if (!whole)
+      if (!whole && !inner_rows(L, begin, end, L.row[k0], L.row[k1 - 1]))
         for (int k = k0; k < k1; ++k) {
           const int q = L.j[k];
           if (!(q < end && first[q] >= begin)) {
