@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include "core/api.h"
+#include "core/model/compile.h"
 #include "io/csv.h"
 #include "io/proto_json.h"
 #include "io/scene_json.h"
@@ -103,9 +104,10 @@ int main(int argc, char** argv) {
     std::cerr << "magfilt-sim: --out DIR is required (unless --explain)\n";
     return 2;
   }
-  auto errors = magfilt::validate_scene(scene);
-  if (!errors.empty()) {
-    std::cerr << "magfilt-sim: " << magfilt::join_field_errors(errors) << "\n";
+  // compiled once (its placement on the run's threads), the model then run as it is
+  magfilt::Checked checked = magfilt::compile_for_run(scene);
+  if (!checked.errors.empty()) {
+    std::cerr << "magfilt-sim: " << magfilt::join_field_errors(checked.errors) << "\n";
     return 2;
   }
 
@@ -138,7 +140,7 @@ int main(int argc, char** argv) {
   FileSink sink(samples, out_dir, vtk ? &*vtk : nullptr);
   magfilt::RunOutcome out;
   try {
-    out = magfilt::run_scene(scene, sink);
+    out = magfilt::run_compiled(scene, *checked.model, sink);
   } catch (const std::exception& e) {
     std::cerr << "magfilt-sim: " << e.what() << "\n";
     return 1;

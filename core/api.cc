@@ -11,6 +11,7 @@
 #include "core/filtration/result.h"
 #include "core/format.h"
 #include "core/model/compile.h"
+#include "core/model/scene_spec.h"
 #include "core/model/time_scales.h"
 #include "core/snapshot.h"
 #include "core/step/checkpoint.h"
@@ -107,6 +108,16 @@ int job_threads(int requested, const RunOptions& opts) {
   return std::clamp(requested, 1, share);
 }
 
+Checked compile_for_run(const v1::Scene& scene, const RunOptions& opts) {
+  // the count compile() gives the model (numerics.threads, 0 meaning 1), clamped as a
+  // run's; a count out of range is reported by the field checks
+  const int threads = job_threads(
+      std::max(1, static_cast<int>(spec::or_default(scene.numerics(), "threads"))), opts);
+  std::optional<ThreadPool> pool;
+  if (threads > 1) pool.emplace(threads);
+  return check_and_compile(scene, pool ? &*pool : nullptr);
+}
+
 namespace {
 RunOutcome run_impl(const v1::Scene& scene, RunSink& sink, const Model* compiled,
                     const RunOptions& opts);
@@ -130,7 +141,7 @@ RunOutcome run_impl(const v1::Scene& scene, RunSink& sink, const Model* compiled
   // field checks, then compile once (it reports the physics checks)
   Checked c;
   if (!compiled) {
-    c = check_and_compile(scene);
+    c = compile_for_run(scene, opts);
     if (!c.model) {
       out.error = "invalid scene: " + c.errors.front().to_string();
       return out;

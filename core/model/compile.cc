@@ -60,7 +60,7 @@ void sort_spatially(Model& m) {
   permute(m.drag_coef);
 }
 
-void compile_particles(const v1::Scene& sc, Model& m) {
+void compile_particles(const v1::Scene& sc, Model& m, ThreadPool* pool) {
   const auto& p = sc.particles();
   m.rho_s = p.density_kg_m3();
   const double d = p.diameter_m();
@@ -131,7 +131,7 @@ void compile_particles(const v1::Scene& sc, Model& m) {
     }
   } else {
     std::string why;
-    if (!place_random(m.radius, m.lx, m.ly, m.liquid_height0, rng, m.x0, why))
+    if (!place_random(m.radius, m.lx, m.ly, m.liquid_height0, rng, m.x0, why, pool))
       fail("particles", why);
     // ids in spatial order (layers of one largest diameter, then rows, then columns: the
     // order of the step's cell lists), so that a thread's share of the particles by id is
@@ -258,7 +258,7 @@ double default_dt_safety(IntegratorKind kind) {
   return 0.2;
 }
 
-Model compile(const v1::Scene& sc) {
+Model compile(const v1::Scene& sc, ThreadPool* pool) {
   Model m;
   m.lx = sc.domain().lx_m();
   m.ly = sc.domain().ly_m();
@@ -272,7 +272,7 @@ Model compile(const v1::Scene& sc) {
   m.on.drag = !sc.fluid().no_drag();
   m.seed = sc.particles().seed();
 
-  compile_particles(sc, m);
+  compile_particles(sc, m, pool);
   // the analysis resolves the liquid column in layers of half a mean diameter (porosity
   // profile, cake detection; the profile is stored with the result): a 20 nm bead under
   // 1 m of liquid would be 1e8 layers, gigabytes and minutes per analysis

@@ -13,6 +13,8 @@
 
 namespace magfilt {
 
+class ThreadPool;
+
 // thrown by compile() for a scene that cannot be compiled (validation or placement).
 struct CompileError : std::runtime_error {
   FieldError field;
@@ -29,8 +31,9 @@ std::vector<FieldError> check_scene_fields(const v1::Scene& scene);
 // (docs/performance/speed-accuracy.md "Recommendation: dt_safety", docs/physics.md §5.3).
 double default_dt_safety(IntegratorKind kind);
 
-// throws CompileError for the physics checks (unstable dt, placement).
-Model compile(const v1::Scene& scene);
+// throws CompileError for the physics checks (unstable dt, placement). a pool, if given,
+// runs the random placement's tries (the same model).
+Model compile(const v1::Scene& scene, ThreadPool* pool = nullptr);
 
 // the field checks, then compile: the model, or the errors (all field errors, else the
 // one compile reported). validate_scene, explain_scene and run_scene all start here.
@@ -38,7 +41,13 @@ struct Checked {
   std::optional<Model> model;
   std::vector<FieldError> errors;
 };
-Checked check_and_compile(const v1::Scene& scene);
+Checked check_and_compile(const v1::Scene& scene, ThreadPool* pool = nullptr);
+
+// check_and_compile() with the random placement on the threads a run of the scene gets
+// (job_threads() of numerics.threads): the model a run starts from (run_scene compiles
+// this way; a caller that reports the field errors itself compiles with it once, then
+// runs the model with run_compiled())
+Checked compile_for_run(const v1::Scene& scene, const RunOptions& opts = {});
 
 // run_scene() on a model compiled earlier from the same scene, as it is (the daemon
 // compiles at submission to check its limits and hands the model to the worker).

@@ -1,6 +1,7 @@
 #include "core/model/placement.h"
 
 #include "core/laws/constants.h"
+#include "core/step/parallel.h"
 
 #include <algorithm>
 #include <cmath>
@@ -111,7 +112,7 @@ struct PlacementGrid {
 }  // namespace
 
 bool place_random(const std::vector<double>& radius, double lx, double ly, double height, Rng& rng,
-                  std::vector<Vec3>& x, std::string& why) {
+                  std::vector<Vec3>& x, std::string& why, ThreadPool* pool, PlacementStats* stats) {
   const int n = static_cast<int>(radius.size());
   x.assign(n, Vec3::Zero());
   if (n == 0) return true;
@@ -139,8 +140,55 @@ bool place_random(const std::vector<double>& radius, double lx, double ly, doubl
   for (int i = 0; i < n; ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return radius[a] > radius[b]; });
   const int max_tries = 20000;
-  for (int i : order) {
-    const double a = radius[i];
+  // whether a sphere of radius a fits at p: no overlap with a placed sphere (nearest
+  // periodic image) in the 27 cells around p's cell, its own cell first (the likeliest
+  // overlap ends the test soonest; any order gives the same answer). reads the grid only
+  auto fits = [&](const Vec3& p, double a) {
+    auto hits = [&](const Vec3& q, double b) {
+      Vec3 d = p - q;
+      d.x() -= lx * std::round(d.x() / lx);
+      d.y() -= ly * std::round(d.y() / ly);
+      const double rr = a + b;
+      return d.squaredNorm() < rr * rr;
+    };
+    auto cell_hits = [&](size_t c) {
+      const int k = g.count[c];
+      const PlacementGrid::Held* h = &g.held[c * PlacementGrid::kHeld];
+      for (int e = 0; e < std::min(k, PlacementGrid::kHeld); ++e)
+        if (hits(Vec3(h[e].x, h[e].y, h[e].z), h[e].r)) return true;
+      if (k > PlacementGrid::kHeld)
+        for (int j : g.spill[c])
+          if (hits(x[j], radius[j])) return true;
+      return false;
+    };
+    const int ix = std::min(nx - 1, static_cast<int>(p.x() / cx));
+    const int iy = std::min(ny - 1, static_cast<int>(p.y() / cy));
+    const int iz = std::min(nz - 1, static_cast<int>(p.z() / cz));
+    if (cell_hits(g.index(ix, iy, iz))) return false;
+    for (int dz = -1; dz <= 1; ++dz) {
+      const int jz = iz + dz;
+      if (jz < 0 || jz >= nz) continue;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (dx == 0 && dy == 0 && dz == 0) continue;
+          const int jx = ((ix + dx) % nx + nx) % nx, jy = ((iy + dy) % ny + ny) % ny;
+          if (cell_hits(g.index(jx, jy, jz))) return false;
+        }
+    }
+    return true;
+  };
+  auto place = [&](int i, const Vec3& p) {
+    x[i] = p;
+    const int ix = std::min(nx - 1, static_cast<int>(p.x() / cx));
+    const int iy = std::min(ny - 1, static_cast<int>(p.y() / cy));
+    const int iz = std::min(nz - 1, static_cast<int>(p.z() / cz));
+    g.add(g.index(ix, iy, iz), i, p, radius[i]);
+  };
+  // a try: a centre uniform over the box's suspension, three draws
+  auto draw = [&](Rng& r, double a) {
+    return Vec3(lx * r.uniform(), ly * r.uniform(), a + (height - 2 * a) * r.uniform());
+  };
+  auto fits_box = [&](double a) {
     if (height < 2 * a) {
       why = "the liquid height is below one particle diameter";
       return false;
@@ -151,54 +199,68 @@ bool place_random(const std::vector<double>& radius, double lx, double ly, doubl
           "image)";
       return false;
     }
-    // whether a sphere at p overlaps the one at q of radius b (nearest periodic image)
-    auto hits = [&](const Vec3& p, const Vec3& q, double b) {
-      Vec3 d = p - q;
-      d.x() -= lx * std::round(d.x() / lx);
-      d.y() -= ly * std::round(d.y() / ly);
-      const double rr = a + b;
-      return d.squaredNorm() < rr * rr;
-    };
-    auto cell_hits = [&](const Vec3& p, size_t c) {
-      const int k = g.count[c];
-      const PlacementGrid::Held* h = &g.held[c * PlacementGrid::kHeld];
-      for (int e = 0; e < std::min(k, PlacementGrid::kHeld); ++e)
-        if (hits(p, Vec3(h[e].x, h[e].y, h[e].z), h[e].r)) return true;
-      if (k > PlacementGrid::kHeld)
-        for (int j : g.spill[c])
-          if (hits(p, x[j], radius[j])) return true;
-      return false;
-    };
-    bool placed = false;
-    for (int t = 0; t < max_tries && !placed; ++t) {
-      const Vec3 p(lx * rng.uniform(), ly * rng.uniform(), a + (height - 2 * a) * rng.uniform());
-      const int ix = std::min(nx - 1, static_cast<int>(p.x() / cx));
-      const int iy = std::min(ny - 1, static_cast<int>(p.y() / cy));
-      const int iz = std::min(nz - 1, static_cast<int>(p.z() / cz));
-      // the own cell first: the likeliest overlap ends the try soonest (any order gives the
-      // same answer)
-      bool ok = !cell_hits(p, g.index(ix, iy, iz));
-      for (int dz = -1; dz <= 1 && ok; ++dz) {
-        const int jz = iz + dz;
-        if (jz < 0 || jz >= nz) continue;
-        for (int dy = -1; dy <= 1 && ok; ++dy)
-          for (int dx = -1; dx <= 1 && ok; ++dx) {
-            if (dx == 0 && dy == 0 && dz == 0) continue;
-            const int jx = ((ix + dx) % nx + nx) % nx, jy = ((iy + dy) % ny + ny) % ny;
-            ok = !cell_hits(p, g.index(jx, jy, jz));
-          }
+    return true;
+  };
+  auto no_spot = [&] {
+    why = "random placement found no free spot after " + std::to_string(max_tries) +
+          " tries (the suspension is too concentrated for random sequential placement; "
+          "lower particles.solids_volume_fraction below ~0.3 or raise domain.liquid_height_m)";
+    return false;
+  };
+  // the spheres in order, each taking tries until one fits. with threads, once the
+  // spheres take many tries each (a filling box), the next kBatch tries are drawn ahead
+  // from a copy of the generator and tested against the placed spheres on the pool, then
+  // taken in order: a try that hit still hits (spheres are only added), one that fitted
+  // is tested again against what is placed by then. the same tries in the same order:
+  // the same placement, and the generator left after the last try taken.
+  constexpr int kBatch = 256, kMinTriesForBatch = 32;
+  const bool batched = pool && pool->threads() > 1;
+  std::vector<Vec3> ahead(batched ? kBatch : 0);
+  std::vector<Rng> after(batched ? kBatch : 0, rng);
+  std::vector<uint8_t> hit(batched ? kBatch : 0);
+  double tries_per_sphere = 1;  // a running mean over the last spheres
+  int k = 0;                    // spheres placed: the next is order[k]
+  int tries = 0;                // its tries so far
+  if (!fits_box(radius[order[0]])) return false;
+  // sphere order[k] placed at p: on to the next (its box checked as it comes)
+  auto placed = [&](const Vec3& p) {
+    place(order[k], p);
+    tries_per_sphere += 0.1 * (tries - tries_per_sphere);
+    tries = 0;
+    return ++k == n || fits_box(radius[order[k]]);
+  };
+  while (k < n) {
+    const double a = radius[order[k]];
+    if (!batched || tries_per_sphere < kMinTriesForBatch) {
+      const Vec3 p = draw(rng, a);
+      ++tries;
+      if (stats) ++stats->tries;
+      if (fits(p, a)) {
+        if (!placed(p)) return false;
+      } else if (tries == max_tries) {
+        return no_spot();
       }
-      if (ok) {
-        x[i] = p;
-        g.add(g.index(ix, iy, iz), i, p, a);
-        placed = true;
-      }
+      continue;
     }
-    if (!placed) {
-      why = "random placement found no free spot after " + std::to_string(max_tries) +
-            " tries (the suspension is too concentrated for random sequential placement; "
-            "lower particles.solids_volume_fraction below ~0.3 or raise domain.liquid_height_m)";
-      return false;
+    // a batch serves the spheres of radius a from order[k] on, while they last
+    Rng r = rng;
+    for (int b = 0; b < kBatch; ++b) {
+      ahead[b] = draw(r, a);
+      after[b] = r;
+    }
+    auto test = [&](int, int begin, int end) {
+      for (int b = begin; b < end; ++b) hit[b] = fits(ahead[b], a) ? 0 : 1;
+    };
+    pool->for_chunks(kBatch, test, 16);
+    for (int b = 0; b < kBatch && k < n && radius[order[k]] == a; ++b) {
+      rng = after[b];
+      ++tries;
+      if (stats) ++stats->tries, ++stats->pooled_tries;
+      if (!hit[b] && fits(ahead[b], a)) {
+        if (!placed(ahead[b])) return false;
+      } else if (tries == max_tries) {
+        return no_spot();
+      }
     }
   }
   return true;

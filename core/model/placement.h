@@ -11,6 +11,10 @@
 #include "core/model/model.h"
 
 namespace magfilt {
+class ThreadPool;
+}
+
+namespace magfilt {
 
 // splitmix64-seeded xoshiro256** generator with portable uniform and normal deviates.
 class Rng {
@@ -39,8 +43,15 @@ std::vector<double> draw_diameters_to_volume(double volume, SizeLaw law, double 
 // places spheres of the given radii at random without overlap in [0,lx) x [0,ly) x
 // [a, height - a] (periodic in x, y): centres uniform over the suspension, no overlap
 // with any periodic image (also in boxes narrower than a few diameters). returns false
-// with a reason when the volume is too full for random sequential placement.
+// with a reason when the volume is too full for random sequential placement. with a pool
+// of threads the tries of a filling box are tested on it: the same placement, and the
+// generator left in the same state. stats, if given: the tries, and those tested on the
+// pool.
+struct PlacementStats {
+  int64_t tries = 0, pooled_tries = 0;
+};
 bool place_random(const std::vector<double>& radius, double lx, double ly, double height, Rng& rng,
-                  std::vector<Vec3>& x, std::string& why);
+                  std::vector<Vec3>& x, std::string& why, ThreadPool* pool = nullptr,
+                  PlacementStats* stats = nullptr);
 
 }  // namespace magfilt

@@ -259,13 +259,13 @@ std::vector<FieldError> check_scene_fields(const v1::Scene& sc) {
   return out;
 }
 
-Checked check_and_compile(const v1::Scene& sc) {
+Checked check_and_compile(const v1::Scene& sc, ThreadPool* pool) {
   Checked c;
   c.errors = check_scene_fields(sc);
   if (!c.errors.empty()) return c;
   // the physics checks: compile (time step stability, placement) reports the field
   try {
-    c.model = compile(sc);
+    c.model = compile(sc, pool);
   } catch (const CompileError& e) {
     c.errors.push_back(e.field);
   }

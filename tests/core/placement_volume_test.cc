@@ -15,6 +15,7 @@
 
 #include "core/model/compile.h"
 #include "core/model/placement.h"
+#include "core/step/parallel.h"
 #include "tests/core/test_support.h"
 #include "tests/core/validation_record.h"
 
@@ -140,6 +141,57 @@ TEST(RandomPlacement, TooFullFailsWithAReason) {
   EXPECT_NE(why.find("solids_volume_fraction"), std::string::npos) << why;
   EXPECT_FALSE(place_random(std::vector<double>(3, 1e-5), 1.5e-5, 1e-4, 1e-4, rng, x, why));
   EXPECT_NE(why.find("own image"), std::string::npos) << why;
+}
+
+TEST(RandomPlacement, ThreadsPlaceTheSameSpheres) {
+  // filling boxes (most tries hit, so they are tested on the pool in batches): one size,
+  // two sizes (the smaller fill what the larger left), a log-normal law (a new radius at
+  // every sphere: each batch ends at its sphere, the rest drawn for its radius unused),
+  // and one too full to place. every sphere where one thread puts it, the same reason,
+  // the same tries, and the generator left in the same state
+  struct Case {
+    const char* name;
+    std::vector<double> radius;
+    double lx, h;
+  };
+  std::vector<double> two(1500, 1e-5);
+  std::fill(two.begin() + 700, two.end(), 0.8e-5);
+  Rng sizes(5);
+  std::vector<double> lognormal =
+      draw_diameters(1500, SizeLaw::kLogNormal, 2e-5, 0.2, 1e-5, 4e-5, sizes);
+  for (double& d : lognormal) d *= 0.5;
+  std::sort(lognormal.begin(), lognormal.end(), std::greater<>());
+  const Case cases[] = {
+      {"one size, solids fraction 0.32", std::vector<double>(2000, 1e-5), 2.5e-4, 4.2e-4},
+      {"two sizes", two, 2.5e-4, 2.5e-4},
+      {"log-normal", lognormal, 2.5e-4, 3.2e-4},
+      {"too full", std::vector<double>(2000, 1e-5), 2.5e-4, 3.3e-4},
+  };
+  for (const Case& c : cases) {
+    Rng serial_rng(11);
+    std::vector<Vec3> serial_x;
+    std::string serial_why;
+    PlacementStats serial;
+    const bool serial_ok =
+        place_random(c.radius, c.lx, c.lx, c.h, serial_rng, serial_x, serial_why, nullptr, &serial);
+    EXPECT_EQ(serial.pooled_tries, 0) << c.name;
+    for (int threads : {2, 3}) {
+      ThreadPool pool(threads);
+      Rng rng(11);
+      std::vector<Vec3> x;
+      std::string why;
+      PlacementStats st;
+      const bool ok = place_random(c.radius, c.lx, c.lx, c.h, rng, x, why, &pool, &st);
+      EXPECT_EQ(ok, serial_ok) << c.name;
+      EXPECT_EQ(why, serial_why) << c.name;
+      EXPECT_EQ(st.tries, serial.tries) << c.name;
+      // the pool tested most of the tries: the case exercises the batches
+      EXPECT_GT(st.pooled_tries, st.tries / 2) << c.name << ", " << threads << " threads";
+      EXPECT_TRUE(x == serial_x) << c.name << ", " << threads << " threads";
+      Rng serial_after = serial_rng;
+      EXPECT_EQ(rng.next(), serial_after.next()) << c.name;
+    }
+  }
 }
 
 }  // namespace
