@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <type_traits>
 #include <utility>
 
 #include "core/step/neighbor.h"
@@ -15,10 +16,13 @@ void init_storage(const Model& m, State& s) {
   std::iota(s.id.begin(), s.id.end(), 0);
   apply_storage_order(m, s);
   if (m.spatial_storage) {
-    s.permute_scratch.reserve(n);
-    s.permute_scalar.reserve(n);
-    s.permute_int.reserve(n);
-    s.permute_byte.reserve(n);
+    s.permute_parts.resize(std::max(1, m.threads));
+    for (State::PermuteScratch& p : s.permute_parts) {
+      p.vec.reserve(n);
+      p.scalar.reserve(n);
+      p.integer.reserve(n);
+      p.byte.reserve(n);
+    }
     s.x_by_id.reserve(n);
     s.v_by_id.reserve(n);
   }
@@ -45,29 +49,78 @@ namespace {
 
 // a[p] = old a[order[p]] through the scratch (swapped in: its storage becomes the array's)
 template <class T>
-void permute_one(std::vector<T>& a, std::vector<T>& scratch, const std::vector<int>& order,
-                 ThreadPool* pool) {
+void permute_one(std::vector<T>& a, std::vector<T>& scratch, const std::vector<int>& order) {
   const int n = static_cast<int>(order.size());
-  if (static_cast<int>(a.size()) != n) return;  // an array the model does not use
   scratch.resize(n);
-  for_particles(pool, n, [&](int begin, int end) {
-    for (int p = begin; p < end; ++p) scratch[p] = a[order[p]];
-  });
+  for (int p = 0; p < n; ++p) scratch[p] = a[order[p]];
   a.swap(scratch);
 }
 
 }  // namespace
 
 void permute_storage(State& s, const std::vector<int>& order, ThreadPool* pool) {
+  // every array the model uses (sized n), each permuted whole by one thread through that
+  // thread's scratch, in one job: the arrays go to the threads largest first, each to
+  // the one with the fewest bytes so far (a copy: any assignment gives the same state)
+  const size_t n = order.size();
+  struct Array {
+    void (*permute)(void*, State::PermuteScratch&, const std::vector<int>&);
+    void* a;
+    size_t bytes;
+  };
+  constexpr int kMaxArrays = 32;
+  Array arrays[kMaxArrays];
+  int count = 0;
+  auto add = [&](auto& a, auto scratch) {
+    using V = std::remove_reference_t<decltype(a)>;
+    if (a.size() != n || n == 0) return;  // an array the model does not use
+    arrays[count++] = {[](void* v, State::PermuteScratch& sc, const std::vector<int>& o) {
+                         permute_one(*static_cast<V*>(v), sc.*decltype(scratch)::value, o);
+                       },
+                       &a, n * sizeof(typename V::value_type)};
+  };
+  using Vec = std::integral_constant<std::vector<Vec3> State::PermuteScratch::*,
+                                     &State::PermuteScratch::vec>;
+  using Scalar = std::integral_constant<std::vector<double> State::PermuteScratch::*,
+                                        &State::PermuteScratch::scalar>;
+  using Int = std::integral_constant<std::vector<int> State::PermuteScratch::*,
+                                     &State::PermuteScratch::integer>;
+  using Byte = std::integral_constant<std::vector<uint8_t> State::PermuteScratch::*,
+                                      &State::PermuteScratch::byte>;
   for (auto* a :
        {&s.x, &s.v, &s.f, &s.omega, &s.torque, &s.wall_hist, &s.top_hist, &s.m, &s.h_scratch, &s.a1,
         &s.a2, &s.aw1, &s.aw2, &s.v1, &s.v2, &s.x_at_build, &s.x_at_far_build, &s.f_far})
-    permute_one(*a, s.permute_scratch, order, pool);
-  ParticleProps& p = s.props;
-  for (auto* a : {&p.radius, &p.mass, &p.inv_mass, &p.inv_inertia, &p.drag_coef, &p.moment})
-    permute_one(*a, s.permute_scalar, order, pool);
-  for (auto* a : {&s.id, &s.wrap_sx, &s.wrap_sy}) permute_one(*a, s.permute_int, order, pool);
-  permute_one(s.wall_touch, s.permute_byte, order, pool);
+    add(*a, Vec{});
+  ParticleProps& pp = s.props;
+  for (auto* a : {&pp.radius, &pp.mass, &pp.inv_mass, &pp.inv_inertia, &pp.drag_coef, &pp.moment})
+    add(*a, Scalar{});
+  for (auto* a : {&s.id, &s.wrap_sx, &s.wrap_sy}) add(*a, Int{});
+  add(s.wall_touch, Byte{});
+  if (s.permute_parts.empty()) s.permute_parts.resize(1);  // a state stored by id
+  const int parts =
+      std::min({pool ? pool->threads() : 1, count, static_cast<int>(s.permute_parts.size())});
+  int part_of[kMaxArrays];
+  if (parts <= 1) {
+    for (int k = 0; k < count; ++k) arrays[k].permute(arrays[k].a, s.permute_parts[0], order);
+  } else {
+    int by_size[kMaxArrays];
+    for (int k = 0; k < count; ++k) by_size[k] = k;
+    std::stable_sort(by_size, by_size + count,
+                     [&](int a, int b) { return arrays[a].bytes > arrays[b].bytes; });
+    size_t load[kMaxArrays] = {};
+    for (int r = 0; r < count; ++r) {
+      const int k = by_size[r];
+      const int p = static_cast<int>(std::min_element(load, load + parts) - load);
+      part_of[k] = p;
+      load[p] += arrays[k].bytes;
+    }
+    auto run = [&](int, int begin, int end) {
+      for (int p = begin; p < end; ++p)
+        for (int k = 0; k < count; ++k)
+          if (part_of[k] == p) arrays[k].permute(arrays[k].a, s.permute_parts[p], order);
+    };
+    pool->for_ranges(parts, run, 1);
+  }
   for (int i = 0; i < static_cast<int>(s.id.size()); ++i) s.index_of[s.id[i]] = i;
 }
 

@@ -208,10 +208,15 @@ struct State {
   std::vector<double> z_scratch, sauter_profile;
   std::vector<Vec3> x_by_id, v_by_id;  // copies by id when the storage order is spatial
   std::vector<int> slot_pid;           // slot -> particle id (the cake's contact graph)
-  std::vector<Vec3> permute_scratch;   // one array's old values during a re-sort
-  std::vector<double> permute_scalar;
-  std::vector<int> permute_int;
-  std::vector<uint8_t> permute_byte;
+  // a re-sort's scratch, one per thread (particle_order.cc permute_storage): an array's
+  // old values while its thread permutes it
+  struct PermuteScratch {
+    std::vector<Vec3> vec;
+    std::vector<double> scalar;
+    std::vector<int> integer;
+    std::vector<uint8_t> byte;
+  };
+  std::vector<PermuteScratch> permute_parts;
 
   // diagnostics
   double max_overlap_rel = 0;     // largest overlap / smaller diameter at the last force call
