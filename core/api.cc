@@ -11,7 +11,6 @@
 #include "core/filtration/result.h"
 #include "core/format.h"
 #include "core/model/compile.h"
-#include "core/model/scene_spec.h"
 #include "core/model/time_scales.h"
 #include "core/snapshot.h"
 #include "core/step/checkpoint.h"
@@ -109,10 +108,9 @@ int job_threads(int requested, const RunOptions& opts) {
 }
 
 Checked compile_for_run(const v1::Scene& scene, const RunOptions& opts) {
-  // the count compile() gives the model (numerics.threads, 0 meaning 1), clamped as a
-  // run's; a count out of range is reported by the field checks
-  const int threads = job_threads(
-      std::max(1, static_cast<int>(spec::or_default(scene.numerics(), "threads"))), opts);
+  // the model's count, clamped as a run's; a count out of range is reported by the field
+  // checks
+  const int threads = job_threads(scene_threads(scene), opts);
   std::optional<ThreadPool> pool;
   if (threads > 1) pool.emplace(threads);
   return check_and_compile(scene, pool ? &*pool : nullptr);

@@ -258,6 +258,10 @@ double default_dt_safety(IntegratorKind kind) {
   return 0.2;
 }
 
+int scene_threads(const v1::Scene& sc) {
+  return std::max(1, static_cast<int>(spec::or_default(sc.numerics(), "threads")));
+}
+
 Model compile(const v1::Scene& sc, ThreadPool* pool) {
   Model m;
   m.lx = sc.domain().lx_m();
@@ -313,7 +317,7 @@ Model compile(const v1::Scene& sc, ThreadPool* pool) {
              "); use WITH_FORCES with this integrator, or VELOCITY_VERLET");
   m.exact_drag = nu.drag_update() == v1::EXACT && m.on.drag;
   m.allow_unstable = nu.allow_unstable();
-  m.threads = std::max(1, int(spec::or_default(nu, "threads")));
+  m.threads = scene_threads(sc);
   m.threads_fixed = nu.threads_fixed();
   // storage order (core/step/particle_order.h): AUTO re-sorts from kSpatialStorageMin on
   constexpr int kSpatialStorageMin = 1024;

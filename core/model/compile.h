@@ -31,6 +31,9 @@ std::vector<FieldError> check_scene_fields(const v1::Scene& scene);
 // (docs/performance/speed-accuracy.md "Recommendation: dt_safety", docs/physics.md §5.3).
 double default_dt_safety(IntegratorKind kind);
 
+// the threads numerics.threads asks for (0 meaning 1): the model's Model::threads
+int scene_threads(const v1::Scene& scene);
+
 // throws CompileError for the physics checks (unstable dt, placement). a pool, if given,
 // runs the random placement's tries (the same model).
 Model compile(const v1::Scene& scene, ThreadPool* pool = nullptr);

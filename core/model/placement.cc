@@ -140,6 +140,11 @@ bool place_random(const std::vector<double>& radius, double lx, double ly, doubl
   for (int i = 0; i < n; ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return radius[a] > radius[b]; });
   const int max_tries = 20000;
+  auto cell_of = [&](const Vec3& p, int& ix, int& iy, int& iz) {
+    ix = std::min(nx - 1, static_cast<int>(p.x() / cx));
+    iy = std::min(ny - 1, static_cast<int>(p.y() / cy));
+    iz = std::min(nz - 1, static_cast<int>(p.z() / cz));
+  };
   // whether a sphere of radius a fits at p: no overlap with a placed sphere (nearest
   // periodic image) in the 27 cells around p's cell, its own cell first (the likeliest
   // overlap ends the test soonest; any order gives the same answer). reads the grid only
@@ -161,9 +166,8 @@ bool place_random(const std::vector<double>& radius, double lx, double ly, doubl
           if (hits(x[j], radius[j])) return true;
       return false;
     };
-    const int ix = std::min(nx - 1, static_cast<int>(p.x() / cx));
-    const int iy = std::min(ny - 1, static_cast<int>(p.y() / cy));
-    const int iz = std::min(nz - 1, static_cast<int>(p.z() / cz));
+    int ix, iy, iz;
+    cell_of(p, ix, iy, iz);
     if (cell_hits(g.index(ix, iy, iz))) return false;
     for (int dz = -1; dz <= 1; ++dz) {
       const int jz = iz + dz;
@@ -179,9 +183,8 @@ bool place_random(const std::vector<double>& radius, double lx, double ly, doubl
   };
   auto place = [&](int i, const Vec3& p) {
     x[i] = p;
-    const int ix = std::min(nx - 1, static_cast<int>(p.x() / cx));
-    const int iy = std::min(ny - 1, static_cast<int>(p.y() / cy));
-    const int iz = std::min(nz - 1, static_cast<int>(p.z() / cz));
+    int ix, iy, iz;
+    cell_of(p, ix, iy, iz);
     g.add(g.index(ix, iy, iz), i, p, radius[i]);
   };
   // a try: a centre uniform over the box's suspension, three draws

@@ -56,6 +56,20 @@ void permute_one(std::vector<T>& a, std::vector<T>& scratch, const std::vector<i
   a.swap(scratch);
 }
 
+// a thread's scratch for an array of this element type
+std::vector<Vec3>& scratch_for(State::PermuteScratch& sc, const std::vector<Vec3>&) {
+  return sc.vec;
+}
+std::vector<double>& scratch_for(State::PermuteScratch& sc, const std::vector<double>&) {
+  return sc.scalar;
+}
+std::vector<int>& scratch_for(State::PermuteScratch& sc, const std::vector<int>&) {
+  return sc.integer;
+}
+std::vector<uint8_t>& scratch_for(State::PermuteScratch& sc, const std::vector<uint8_t>&) {
+  return sc.byte;
+}
+
 }  // namespace
 
 void permute_storage(State& s, const std::vector<int>& order, ThreadPool* pool) {
@@ -71,31 +85,24 @@ void permute_storage(State& s, const std::vector<int>& order, ThreadPool* pool) 
   constexpr int kMaxArrays = 32;
   Array arrays[kMaxArrays];
   int count = 0;
-  auto add = [&](auto& a, auto scratch) {
+  auto add = [&](auto& a) {
     using V = std::remove_reference_t<decltype(a)>;
     if (a.size() != n || n == 0) return;  // an array the model does not use
     arrays[count++] = {[](void* v, State::PermuteScratch& sc, const std::vector<int>& o) {
-                         permute_one(*static_cast<V*>(v), sc.*decltype(scratch)::value, o);
+                         V& arr = *static_cast<V*>(v);
+                         permute_one(arr, scratch_for(sc, arr), o);
                        },
                        &a, n * sizeof(typename V::value_type)};
   };
-  using Vec = std::integral_constant<std::vector<Vec3> State::PermuteScratch::*,
-                                     &State::PermuteScratch::vec>;
-  using Scalar = std::integral_constant<std::vector<double> State::PermuteScratch::*,
-                                        &State::PermuteScratch::scalar>;
-  using Int = std::integral_constant<std::vector<int> State::PermuteScratch::*,
-                                     &State::PermuteScratch::integer>;
-  using Byte = std::integral_constant<std::vector<uint8_t> State::PermuteScratch::*,
-                                      &State::PermuteScratch::byte>;
   for (auto* a :
        {&s.x, &s.v, &s.f, &s.omega, &s.torque, &s.wall_hist, &s.top_hist, &s.m, &s.h_scratch, &s.a1,
         &s.a2, &s.aw1, &s.aw2, &s.v1, &s.v2, &s.x_at_build, &s.x_at_far_build, &s.f_far})
-    add(*a, Vec{});
+    add(*a);
   ParticleProps& pp = s.props;
   for (auto* a : {&pp.radius, &pp.mass, &pp.inv_mass, &pp.inv_inertia, &pp.drag_coef, &pp.moment})
-    add(*a, Scalar{});
-  for (auto* a : {&s.id, &s.wrap_sx, &s.wrap_sy}) add(*a, Int{});
-  add(s.wall_touch, Byte{});
+    add(*a);
+  for (auto* a : {&s.id, &s.wrap_sx, &s.wrap_sy}) add(*a);
+  add(s.wall_touch);
   if (s.permute_parts.empty()) s.permute_parts.resize(1);  // a state stored by id
   const int parts =
       std::min({pool ? pool->threads() : 1, count, static_cast<int>(s.permute_parts.size())});
