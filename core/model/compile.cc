@@ -406,6 +406,7 @@ State make_state(const Model& m) {
   if (m.on.rotation) {
     s.omega.assign(n, Vec3::Zero());
     s.torque.assign(n, Vec3::Zero());
+    s.torque_set.assign(n, 0);
     s.aw1.assign(n, Vec3::Zero());
     s.aw2.assign(n, Vec3::Zero());
     s.ws.assign(n, Vec3::Zero());

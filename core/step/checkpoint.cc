@@ -283,6 +283,7 @@ void restore_checkpoint(const Model& m, std::string_view b, State& s, RunProgres
   s.mutual.converged = r.pod<uint8_t>() != 0;
   r.vec_fixed(s.x, "x"), r.vec_fixed(s.v, "v"), r.vec_fixed(s.f, "f");
   r.vec_fixed(s.omega, "omega"), r.vec_fixed(s.torque, "torque");
+  s.torque_set.assign(s.torque.size(), 1);  // any torque may be set; the next reset clears it
   r.vec_fixed(s.wall_hist, "wall_hist"), r.vec_fixed(s.top_hist, "top_hist");
   for (size_t i = 0; i < s.wall_touch.size(); ++i)
     s.wall_touch[i] = (s.wall_hist[i].isZero(0) ? 0 : 1) | (s.top_hist[i].isZero(0) ? 0 : 2);

@@ -68,8 +68,17 @@ struct BodyRange<std::tuple<T...>> {
       Vec3 f = Vec3::Zero();
       ((f += T::force(m, s, i)), ...);
       s.f[i] = f;
-      if (m.on.rotation) s.torque[i].setZero();
     }
+    // the torques reset, a group whose torques are all +0 left alone (State::torque_set)
+    if (m.on.rotation)
+      for (int b = begin; b < end; b += State::kSpinGroup) {
+        const int e = std::min(end, b + State::kSpinGroup);
+        if (!s.any_torque(b, e)) continue;
+        for (int i = b; i < e; ++i) {
+          s.torque[i].setZero();
+          s.torque_set[i] = 0;
+        }
+      }
     // boundaries: filter medium at z = 0, liquid surface above (paper 3.2)
     // a tangential history is read where the particle touches its wall or its bit in
     // wall_touch says it may be nonzero (zeroed once the contact ends): the other
@@ -78,12 +87,14 @@ struct BodyRange<std::tuple<T...>> {
     const bool hist = m.on.tangential;
     for (int i = begin; i < end; ++i) {
       Vec3 ti = Vec3::Zero();
+      bool turned = false;  // a wall touched it: ti holds its torque
       const double a = s.props.radius[i];
       const double z = s.x[i].z();
       Vec3* wall_xi = hist ? &s.wall_hist[i] : nullptr;
       Vec3* top_xi = hist ? &s.top_hist[i] : nullptr;
       if (z < a) {
         wall_contact(m, s, i, a - z, Vec3(0, 0, 1), wall_xi, dt, commit, s.f[i], ti, max_overlap);
+        turned = true;
         if (commit && hist) s.wall_touch[i] |= 1;
       } else if (commit && hist && (s.wall_touch[i] & 1)) {
         wall_xi->setZero();
@@ -92,12 +103,16 @@ struct BodyRange<std::tuple<T...>> {
       if (top > 0 && z > top - a) {
         wall_contact(m, s, i, z - (top - a), Vec3(0, 0, -1), top_xi, dt, commit, s.f[i], ti,
                      max_overlap);
+        turned = true;
         if (commit && hist) s.wall_touch[i] |= 2;
       } else if (commit && hist && (s.wall_touch[i] & 2)) {
         top_xi->setZero();
         s.wall_touch[i] &= ~2;
       }
-      if (m.on.rotation) s.torque[i] += ti;
+      if (m.on.rotation && turned) {
+        s.torque[i] += ti;
+        s.torque_set[i] = 1;
+      }
     }
     // the far dipole part, held between its updates (terms/dipole.h)
     if (m.on.dipole)

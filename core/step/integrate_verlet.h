@@ -5,13 +5,27 @@
 //   close: the second half kick, the stokes drag c (u - v) taken at the new velocity
 //          (solved in closed form from s.f alone, trapezoidal in the drag: second-order
 //          accurate and free of a drag step limit), omega += (dt/2) T/I
-// each touches particle i only, so any order and any partition give the same bits.
+// each touches particle i only, so any order and any partition give the same bits. a spin
+// kick adds +0 where the torque is +0 (State::torque_set clear), and is skipped where a
+// whole group's is.
 #pragma once
+
+#include <algorithm>
 
 #include "core/model/model.h"
 #include "core/step/state.h"
 
 namespace magfilt {
+
+// omega += h T/I on [begin, end), by groups of State::kSpinGroup: a group with no torque
+// set is skipped (its torques are +0, the kick adds nothing)
+inline void spin_kick(State& s, double h, int begin, int end) {
+  for (int b = begin; b < end; b += State::kSpinGroup) {
+    const int e = std::min(end, b + State::kSpinGroup);
+    if (!s.any_torque(b, e)) continue;
+    for (int i = b; i < e; ++i) s.omega[i] += h * s.props.inv_inertia[i] * s.torque[i];
+  }
+}
 
 inline void verlet_open(const Model& m, State& s, int begin, int end) {
   const double h = 0.5 * m.dt;
@@ -19,8 +33,7 @@ inline void verlet_open(const Model& m, State& s, int begin, int end) {
     s.v[i] += h * s.props.inv_mass[i] * s.f[i];
     s.x[i] += m.dt * s.v[i];
   }
-  if (m.on.rotation)
-    for (int i = begin; i < end; ++i) s.omega[i] += h * s.props.inv_inertia[i] * s.torque[i];
+  if (m.on.rotation) spin_kick(s, h, begin, end);
 }
 
 inline void verlet_close(const Model& m, State& s, int begin, int end) {
@@ -36,8 +49,7 @@ inline void verlet_close(const Model& m, State& s, int begin, int end) {
   } else {
     for (int i = begin; i < end; ++i) s.v[i] += h * s.props.inv_mass[i] * s.f[i];
   }
-  if (m.on.rotation)
-    for (int i = begin; i < end; ++i) s.omega[i] += h * s.props.inv_inertia[i] * s.torque[i];
+  if (m.on.rotation) spin_kick(s, h, begin, end);
 }
 
 }  // namespace magfilt

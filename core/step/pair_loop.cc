@@ -59,10 +59,17 @@ namespace {
 // a slot's completed pair sum onto its particle. a sum of +0 in every component (no pair
 // added to it) is left out, whichever path completed it, so a slot no contact touched need
 // not be read (Rows::finish_row), and the bits are the same for any partition
-[[gnu::always_inline]] inline void add_sum(Vec3& to, const Vec3& sum) {
+[[gnu::always_inline]] inline bool add_sum(Vec3& to, const Vec3& sum) {
   uint64_t b[3];
   std::memcpy(b, sum.data(), sizeof b);
-  if ((b[0] | b[1] | b[2]) != 0) to += sum;
+  if ((b[0] | b[1] | b[2]) == 0) return false;
+  to += sum;
+  return true;
+}
+
+// a torque sum onto its particle, marking the torque set (State::torque_set)
+[[gnu::always_inline]] inline void add_torque(State& s, int i, const Vec3& sum) {
+  if (add_sum(s.torque[i], sum)) s.torque_set[i] = 1;
 }
 
 template <class Terms, int kRot>
@@ -111,7 +118,7 @@ struct Rows<std::tuple<T...>, kRot> {
     w.f[p].setZero();
     w.own_f[p].setZero();
     if constexpr (kTorque) {
-      add_sum(s.torque[i], w.t[p] + (w.own_t[p] + ti));
+      add_torque(s, i, w.t[p] + (w.own_t[p] + ti));
       w.t[p].setZero();
       w.own_t[p].setZero();
     }
@@ -345,7 +352,7 @@ void reduce_pairs(const Model& m, State& s, int begin, int from, int to, RangeFn
     add_sum(s.f[i], f + w.own_f[q]);
     w.own_f[q].setZero();
     if (torque) {
-      add_sum(s.torque[i], t + w.own_t[q]);
+      add_torque(s, i, t + w.own_t[q]);
       w.own_t[q].setZero();
     }
     w.touched[q] = 0;

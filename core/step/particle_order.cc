@@ -103,6 +103,7 @@ void permute_storage(State& s, const std::vector<int>& order, ThreadPool* pool) 
     add(*a);
   for (auto* a : {&s.id, &s.wrap_sx, &s.wrap_sy}) add(*a);
   add(s.wall_touch);
+  add(s.torque_set);
   if (s.permute_parts.empty()) s.permute_parts.resize(1);  // a state stored by id
   const int parts =
       std::min({pool ? pool->threads() : 1, count, static_cast<int>(s.permute_parts.size())});

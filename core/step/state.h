@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -153,6 +154,25 @@ struct State {
   // which of those may be nonzero (bit 0 wall_hist, bit 1 top_hist): the force stage reads
   // a history only where its particle touches the wall or its bit is set (force_stage.cc)
   std::vector<uint8_t> wall_touch;
+  // with rotation: 1 where torque[i] may be nonzero, 0 only where it is +0 in every
+  // component. a particle that no wall and no pair turned skips its spin's kicks and its
+  // torque's reset (force_stage.cc, integrate_verlet.h), so a free particle's rotation costs
+  // no memory traffic; a reader that ignores the flag reads the same zeros
+  std::vector<uint8_t> torque_set;
+  // particles per group of that test: a group with no torque set is skipped whole, the
+  // others run as one dense loop (a +0 torque adds +0)
+  static constexpr int kSpinGroup = 8;
+  // whether any torque of [begin, end) may be set (end - begin <= kSpinGroup)
+  bool any_torque(int begin, int end) const {
+    if (end - begin == kSpinGroup) {
+      uint64_t g;
+      std::memcpy(&g, torque_set.data() + begin, sizeof g);
+      return g != 0;
+    }
+    for (int i = begin; i < end; ++i)
+      if (torque_set[i]) return true;
+    return false;
+  }
   // magnetic moments (FIXED: along the field; MUTUAL: iterated) and the local fields
   std::vector<Vec3> m, h_scratch;
   laws::MutualResult mutual;

@@ -1,10 +1,13 @@
 // contact_tangential_test.cc: tangential contact (paper eq. 12-16, docs/physics.md §4.4): stick
 // below mu_s F_n, slide at mu_d F_n above (evaluator), and a sphere launched sideways on the filter
 // medium: with rotation it reaches rolling at v = 5/7 v0 (I = 2/5 m a^2, any mu); without rotation
-// it decelerates at mu_d g'.
+// it decelerates at mu_d g'. an oblique collision of two beads keeps the angular momentum.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+
+#include <Eigen/Geometry>
 
 #include "core/laws/contact.h"
 #include "core/model/compile.h"
@@ -91,6 +94,66 @@ TEST(ContactTangential, SlidingWithoutRotationDeceleratesAtMuG) {
   testing::record_validation("sliding deceleration without rotation",
                              "analytic: mu_d g (1 - rho_l/rho_s)", mu * g, r.decel, 1e-3, true,
                              "m/s^2");
+}
+
+// two equal beads meet off centre, without gravity, walls or drag, while a third flies
+// free. friction turns both beads of the pair the same way (the torque -a n x F_t on each,
+// docs/physics.md §4.4), and the total angular momentum about the origin, the sum of
+// m x cross v + I omega (I = 2/5 m a^2), is kept: the pair force acts along the line of
+// centres but for the tangential part, whose moment the spins take up. the centres lie
+// d - delta apart, not d, so the balance holds to delta/d of the spins' share. the free
+// bead never turns: its torque stays +0 and its spin kicks are skipped.
+TEST(ContactTangential, ObliqueCollisionKeepsAngularMomentum) {
+  v1::Scene sc;
+  sc.set_name("oblique collision");
+  auto* d = sc.mutable_domain();
+  d->set_lx_m(2e-4), d->set_ly_m(2e-4), d->set_liquid_height_m(2e-4), d->set_gravity_off(true);
+  sc.mutable_fluid()->set_no_drag(true);
+  auto* p = sc.mutable_particles();
+  p->set_density_kg_m3(1500), p->set_diameter_m(10e-6);
+  auto add = [&](double x, double y, double z, double vx, double vy) {
+    auto* q = p->add_explicit_();
+    q->set_x_m(x), q->set_y_m(y), q->set_z_m(z), q->set_vx_m_per_s(vx), q->set_vy_m_per_s(vy);
+  };
+  add(5e-5, 1e-4, 1e-4, 5e-3, 0);  // the pair, 0.4 d apart across their paths
+  add(7e-5, 1.04e-4, 1e-4, -5e-3, 0);
+  add(1.5e-4, 5e-5, 1.5e-4, 0, 1e-3);  // free
+  auto* c = sc.mutable_contact();
+  c->set_stiffness_model(v1::HERTZ_MATERIAL), c->set_youngs_modulus_pa(1e6),
+      c->set_poisson_ratio(0.3);
+  c->set_restitution(0.5), c->set_friction_static(0.5), c->set_friction_dynamic(0.5),
+      c->set_rotation(true);
+  sc.mutable_process()->set_mode(v1::NO_FLOW);
+  sc.mutable_stop()->set_end_time_s(3e-3);
+  const Model m = compile(sc);
+  State s = make_state(m);
+  initialize(m, s);
+  auto momentum = [&](bool spins) {
+    Vec3 l = Vec3::Zero();
+    for (int id = 0; id < m.n; ++id) {
+      const int i = s.index_of[id];
+      l += m.mass[id] * s.x[i].cross(s.v[i]);
+      if (spins) l += s.omega[i] / m.inv_inertia[id];
+    }
+    return l;
+  };
+  const Vec3 l0 = momentum(true);
+  double delta = 0;  // the largest overlap [m]
+  while (s.t < 3e-3) {
+    step(m, s);
+    delta = std::max(delta, s.max_overlap_rel * m.d_mean);
+  }
+  const Vec3 wa = s.omega[s.index_of[0]], wb = s.omega[s.index_of[1]];
+  const Vec3 spin = (momentum(true) - momentum(false));  // the spins' share at the end
+  ASSERT_GT(wa.norm(), 0) << "the pair did not turn";
+  EXPECT_NEAR((wa - wb).norm(), 0, 1e-12 * wa.norm());
+  EXPECT_LT((momentum(true) - l0).norm(), delta / m.d_mean * spin.norm());
+  EXPECT_EQ(s.omega[s.index_of[2]], Vec3::Zero());
+  EXPECT_EQ(s.v[s.index_of[2]], Vec3(0, 1e-3, 0));
+  testing::record_validation("angular momentum of an oblique frictional collision",
+                             "conservation: |L_end - L_0| / |L_spins|", 0.0,
+                             (momentum(true) - l0).norm() / spin.norm(), delta / m.d_mean, false,
+                             "-");
 }
 
 }  // namespace
