@@ -71,14 +71,10 @@ struct BodyRange<std::tuple<T...>> {
     }
     // the torques reset, a group whose torques are all +0 left alone (State::torque_set)
     if (m.on.rotation)
-      for (int b = begin; b < end; b += State::kSpinGroup) {
-        const int e = std::min(end, b + State::kSpinGroup);
-        if (!s.any_torque(b, e)) continue;
-        for (int i = b; i < e; ++i) {
-          s.torque[i].setZero();
-          s.torque_set[i] = 0;
-        }
-      }
+      s.for_torque_groups(begin, end, [&](int b, int e) {
+        for (int i = b; i < e; ++i) s.torque[i].setZero();
+        std::fill(s.torque_set.begin() + b, s.torque_set.begin() + e, uint8_t{0});
+      });
     // boundaries: filter medium at z = 0, liquid surface above (paper 3.2)
     // a tangential history is read where the particle touches its wall or its bit in
     // wall_touch says it may be nonzero (zeroed once the contact ends): the other

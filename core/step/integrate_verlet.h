@@ -10,8 +10,6 @@
 // whole group's is.
 #pragma once
 
-#include <algorithm>
-
 #include "core/model/model.h"
 #include "core/step/state.h"
 
@@ -20,11 +18,9 @@ namespace magfilt {
 // omega += h T/I on [begin, end), by groups of State::kSpinGroup: a group with no torque
 // set is skipped (its torques are +0, the kick adds nothing)
 inline void spin_kick(State& s, double h, int begin, int end) {
-  for (int b = begin; b < end; b += State::kSpinGroup) {
-    const int e = std::min(end, b + State::kSpinGroup);
-    if (!s.any_torque(b, e)) continue;
+  s.for_torque_groups(begin, end, [&](int b, int e) {
     for (int i = b; i < e; ++i) s.omega[i] += h * s.props.inv_inertia[i] * s.torque[i];
-  }
+  });
 }
 
 inline void verlet_open(const Model& m, State& s, int begin, int end) {

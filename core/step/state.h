@@ -162,6 +162,14 @@ struct State {
   // particles per group of that test: a group with no torque set is skipped whole, the
   // others run as one dense loop (a +0 torque adds +0)
   static constexpr int kSpinGroup = 8;
+  // f(b, e) for each group [b, e) of [begin, end) in which a torque may be set
+  template <class F>
+  void for_torque_groups(int begin, int end, F&& f) const {
+    for (int b = begin; b < end; b += kSpinGroup) {
+      const int e = b + kSpinGroup < end ? b + kSpinGroup : end;
+      if (any_torque(b, e)) f(b, e);
+    }
+  }
   // whether any torque of [begin, end) may be set (end - begin <= kSpinGroup)
   bool any_torque(int begin, int end) const {
     if (end - begin == kSpinGroup) {

@@ -144,16 +144,16 @@ TEST(ContactTangential, ObliqueCollisionKeepsAngularMomentum) {
     delta = std::max(delta, s.max_overlap_rel * m.d_mean);
   }
   const Vec3 wa = s.omega[s.index_of[0]], wb = s.omega[s.index_of[1]];
-  const Vec3 spin = (momentum(true) - momentum(false));  // the spins' share at the end
+  const Vec3 l = momentum(true);
+  const double change = (l - l0).norm(), spins = (l - momentum(false)).norm();
   ASSERT_GT(wa.norm(), 0) << "the pair did not turn";
   EXPECT_NEAR((wa - wb).norm(), 0, 1e-12 * wa.norm());
-  EXPECT_LT((momentum(true) - l0).norm(), delta / m.d_mean * spin.norm());
+  EXPECT_LT(change, delta / m.d_mean * spins);
   EXPECT_EQ(s.omega[s.index_of[2]], Vec3::Zero());
   EXPECT_EQ(s.v[s.index_of[2]], Vec3(0, 1e-3, 0));
   testing::record_validation("angular momentum of an oblique frictional collision",
-                             "conservation: |L_end - L_0| / |L_spins|", 0.0,
-                             (momentum(true) - l0).norm() / spin.norm(), delta / m.d_mean, false,
-                             "-");
+                             "conservation: |L_end - L_0| / |L_spins|", 0.0, change / spins,
+                             delta / m.d_mean, false, "-");
 }
 
 }  // namespace
